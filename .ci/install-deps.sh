@@ -1,0 +1,30 @@
+#!/usr/bin/env bash
+# Installs the Debian (bookworm) packages hppm needs to build, test and run, if missing.
+# Used by the README commands, .ci/run and docker/Dockerfile: the one set-up step.
+#   HPPM_DEPS=runtime  only what hppmd/hppm need at run time (the container's runtime stage)
+set -euo pipefail
+
+build_pkgs=(cmake make g++ pkg-config git
+            libeigen3-dev nlohmann-json3-dev libspdlog-dev
+            cyclonedds-dev cyclonedds-tools
+            libgtest-dev libgmock-dev libbenchmark-dev libompl-dev librsvg2-bin)
+runtime_pkgs=(libddsc0debian libspdlog1.10 libfmt9)
+
+if [[ "${HPPM_DEPS:-build}" == runtime ]]; then pkgs=("${runtime_pkgs[@]}"); else pkgs=("${build_pkgs[@]}"); fi
+
+missing=()
+for p in "${pkgs[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+if ((${#missing[@]} == 0)); then
+  echo "install-deps: all ${#pkgs[@]} Debian packages present"
+  exit 0
+fi
+echo "install-deps: installing ${missing[*]}"
+SUDO=""
+if [[ $(id -u) -ne 0 ]]; then SUDO="sudo"; fi
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update
+$SUDO apt-get install -y --no-install-recommends "${missing[@]}"

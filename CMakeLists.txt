@@ -1,0 +1,47 @@
+cmake_minimum_required(VERSION 3.22)
+# C is enabled because idlc emits C sources (see ../shared/notes/cyclonedds.md).
+project(hppm VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(HPPM_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(HPPM_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(HPPM_BUILD_OMPL_BENCH "Build the OMPL comparison benchmark (needs libompl-dev)" ON)
+option(HPPM_SANITIZE "Sanitizer set: '', 'address' (ASan+UBSan) or 'thread'" "")
+
+include(GNUInstallDirs)
+
+# Warnings live in one interface target that every project target links PRIVATE.
+add_library(hppm_warnings INTERFACE)
+target_compile_options(hppm_warnings INTERFACE
+  $<$<COMPILE_LANGUAGE:CXX>:-Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor>)
+
+if(HPPM_SANITIZE STREQUAL "address")
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+elseif(HPPM_SANITIZE STREQUAL "thread")
+  add_compile_options(-fsanitize=thread)
+  add_link_options(-fsanitize=thread)
+endif()
+
+find_package(Threads REQUIRED)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(CycloneDDS REQUIRED)
+
+add_subdirectory(common)
+add_subdirectory(idl)
+add_subdirectory(server)
+add_subdirectory(client)
+
+if(HPPM_BUILD_TESTS OR HPPM_BUILD_BENCH)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,1 @@
+# hppm::client and the hppm CLI

@@ -1,0 +1,3 @@
+# owned by the strategy work; list .cpp files relative to common/
+list(APPEND HPPM_COMMON_SOURCES
+)

@@ -1,0 +1,1 @@
+# hppm::server and hppmd (filled in by the service work)

@@ -1,0 +1,4 @@
+add_subdirectory(common)
+add_subdirectory(dds)
+add_subdirectory(server)
+add_subdirectory(client)
