@@ -1,0 +1,43 @@
+#pragma once
+/// @file worker_pool.hpp
+/// A fixed-size thread pool that is also a TaskExecutor. Used by the server (request jobs
+/// and their submap tasks share one pool) and by `hppm plan --local`.
+///
+/// runAll() called from inside a pool task does not deadlock: the caller runs queued tasks
+/// of its own batch while it waits ("helping"), so nested parallelism is safe with any
+/// number of workers, including 1.
+
+#include <cstddef>
+#include <functional>
+#include <memory>
+#include <vector>
+
+#include "hppm/common/task_executor.hpp"
+
+namespace hppm::common {
+
+class WorkerPool final : public TaskExecutor {
+public:
+  /// Starts `threads` workers (>= 1).
+  explicit WorkerPool(unsigned threads);
+  /// Finishes queued work, then joins the workers.
+  ~WorkerPool() override;
+  WorkerPool(const WorkerPool&) = delete;
+  WorkerPool& operator=(const WorkerPool&) = delete;
+
+  /// Enqueues a fire-and-forget job (must not throw). Thread-safe.
+  void post(std::function<void()> job);
+
+  /// TaskExecutor: runs the batch on the pool (the caller helps); returns when all are done.
+  void runAll(std::vector<std::function<void()>>& tasks) override;
+  unsigned concurrency() const override;
+
+  /// Jobs queued but not yet started (approximate, for status reports).
+  std::size_t pending() const;
+
+private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace hppm::common
