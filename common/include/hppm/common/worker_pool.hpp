@@ -25,15 +25,21 @@ public:
   WorkerPool(const WorkerPool&) = delete;
   WorkerPool& operator=(const WorkerPool&) = delete;
 
-  /// Enqueues a fire-and-forget job (must not throw). Thread-safe.
+  /// Enqueues a fire-and-forget job (must not throw). Thread-safe. A job that throws anyway
+  /// does not kill its worker: the exception is swallowed and counted (jobExceptions()).
   void post(std::function<void()> job);
 
   /// TaskExecutor: runs the batch on the pool (the caller helps); returns when all are done.
+  /// If tasks throw, every task still runs, and then the first exception is rethrown here,
+  /// on the calling thread (the workers are unaffected).
   void runAll(std::vector<std::function<void()>>& tasks) override;
   unsigned concurrency() const override;
 
   /// Jobs queued but not yet started (approximate, for status reports).
   std::size_t pending() const;
+
+  /// Number of post()ed jobs that threw (swallowed by the worker's firewall). Thread-safe.
+  std::size_t jobExceptions() const;
 
 private:
   struct Impl;
