@@ -1,0 +1,102 @@
+#pragma once
+/// @file tracker.hpp
+/// Newton homotopy (eqs. 2-6) and the spherical tracking algorithm (eqs. 10-14).
+///
+/// Symbols: A = (x0, y0) start, B = (a, b) goal, lambda the homotopy parameter.
+///   f1 = L1 = -y + m1 (x - a) + b                                    (eqs. 3, 5)
+///   f2 = L2 + W - Q,  L2 = -y + m2 (x - a) + b,  Q = W(a, b)          (eq. 4)
+///   H_i(x, y, lambda) = f_i(x, y) - (1 - lambda) f_i(x0, y0)         (eqs. 2, 6)
+///   (m1, m2) = (-4, -1) when dx*dy >= 0 (dx = a - x0, dy = b - y0), else (4, 1), so that
+///   |f1(A)| = |dy| + 4|dx| > 0 for A != B.
+/// H1 = 0 makes lambda affine in position: lambda = 1 - f1(x, y) / f1(A). Eliminating it, the
+/// traced curve is the component through A of G(x, y) = f2 - k f1 = 0, k = f2(A) / f1(A);
+/// G(A) = G(B) = 0, and without obstacles it is the segment AB.
+///
+/// The tracker works in (x, y, mu) with mu = lambda * |AB|, so that position and the
+/// homotopy parameter are commensurate in the sphere of eq. 11 (moving along AB by d changes
+/// mu by d when W = 0): a sphere of radius r then advances about r / sqrt(2) in the plane
+/// whatever the leg length.
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "hppm/common/field.hpp"
+#include "hppm/common/geometry.hpp"
+#include "hppm/common/status.hpp"
+#include "hppm/common/stop_condition.hpp"
+
+namespace hppm::common {
+
+/// The homotopy of one leg A -> B on one field.
+struct Homotopy {
+  Vec2 start;             ///< A
+  Vec2 goal;              ///< B
+  double m1 = -4.0;       ///< slope of L1
+  double m2 = -1.0;       ///< slope of L2
+  double q = 0.0;         ///< Q = W(B)
+  double f1_start = 0.0;  ///< f1(A)
+  double f2_start = 0.0;  ///< f2(A)
+  double leg_length = 0.0;  ///< |AB|
+
+  /// Builds the homotopy: slopes from the quadrant of B - A, Q = W(B), f_i(A).
+  /// Precondition: A != B and neither lies in a prohibited area of `field`.
+  static Homotopy make(const ObstacleField& field, Vec2 start, Vec2 goal);
+
+  double l1(double x, double y) const noexcept { return -y + m1 * (x - goal.x) + goal.y; }
+  double l2(double x, double y) const noexcept { return -y + m2 * (x - goal.x) + goal.y; }
+  /// f2 from a field sample taken at (x, y).
+  double f2(double x, double y, const FieldSample& s) const noexcept {
+    return l2(x, y) + s.w - q;
+  }
+  /// H1, H2 at (x, y, lambda) (eq. 6).
+  double h1(double x, double y, double lambda) const noexcept {
+    return l1(x, y) - (1.0 - lambda) * f1_start;
+  }
+  double h2(double x, double y, double lambda, const FieldSample& s) const noexcept {
+    return f2(x, y, s) - (1.0 - lambda) * f2_start;
+  }
+  /// lambda on H1 = 0 at (x, y).
+  double lambdaAt(double x, double y) const noexcept { return 1.0 - l1(x, y) / f1_start; }
+  /// grad H1 = (m1, -1, f1(A)) and grad H2 = (m2 + W_x, -1 + W_y, f2(A)) in (x, y, lambda).
+  std::array<double, 3> gradH1() const noexcept { return {m1, -1.0, f1_start}; }
+  std::array<double, 3> gradH2(const FieldSample& s) const noexcept {
+    return {m2 + s.wx, -1.0 + s.wy, f2_start};
+  }
+  /// Unnormalised tangent of {H1 = 0, H2 = 0} in (x, y, lambda): grad H1 x grad H2.
+  std::array<double, 3> tangent(const FieldSample& s) const noexcept;
+};
+
+/// Limits of one traced curve. 0 means the automatic value from tuning.hpp.
+struct TrackOptions {
+  std::uint32_t max_steps = 0;  ///< spherical-algorithm steps
+  double initial_step = 0.0;    ///< initial sphere radius (frame units)
+  double max_step = 0.0;        ///< largest sphere radius (frame units)
+};
+
+/// The outcome of tracing one curve.
+struct TrackResult {
+  /// Ok (reached B; points.back() == goal bit-exactly) or one of PredictorBlocked,
+  /// Reversion, CorrectorDiverged, SingularJacobian, Stagnation, StepLimit, LambdaDiverged,
+  /// Timeout, Cancelled, InvalidRequest (bad input: A == B, A or B blocked, non-finite).
+  StatusCode status = StatusCode::Failed;
+  std::string reason;             ///< empty when Ok; otherwise what happened, where
+  Polyline points;                ///< accepted curve points (x, y), starting with A
+  std::vector<double> lambdas;    ///< lambda of each point (parallel to points)
+  std::uint32_t steps = 0;        ///< accepted steps
+  std::uint64_t evaluations = 0;  ///< field evaluations (the cost measure)
+  double length = 0.0;            ///< polyline length of points
+};
+
+/// Traces the homotopy curve from `start` (lambda = 0) to `goal` (lambda = 1) with the
+/// spherical algorithm: tangent predictor (eq. 12) with continuous orientation, Newton-
+/// Raphson corrector on (H1, H2, S) (eqs. 10, 11, 13, 14), adaptive radius. Every chord
+/// between consecutive points is checked free against the field's circles. Frame: the
+/// field's; tolerances assume the normalised frame (unit-size map). `stop` is polled every
+/// tuning::kStopPollInterval steps. Allocates only to append points. Thread-safe (const
+/// field). Deterministic.
+TrackResult trackCurve(const ObstacleField& field, Vec2 start, Vec2 goal,
+                       const TrackOptions& options, const StopCondition& stop);
+
+}  // namespace hppm::common

@@ -1,0 +1,103 @@
+#pragma once
+/// @file tuning.hpp
+/// Every tuning constant of the numerical core, each with the reason for its value (in the
+/// spirit of OMPL's MagicConstants.h). All lengths are in the *normalised frame*: the map's
+/// bounds scaled uniformly so that their longer side is 1 (see PreparedMap). Because the
+/// planner always works in that frame, these constants are scale-free.
+
+#include <cstddef>
+#include <cstdint>
+
+namespace hppm::common::tuning {
+
+// ---------------------------------------------------------------------------------------
+// Obstacle field (eqs. 8-9, 15-16)
+
+/// SIMD width the SoA obstacle arrays are padded to. 8 doubles covers AVX-512 and two AVX2
+/// registers (the hot loop keeps 8 independent accumulators, which hides divide latency).
+inline constexpr std::size_t kFieldLanes = 8;
+
+/// Distance between a confining wall's prohibited area and the rectangle it confines.
+/// Must be > 0 so every point of the closed rectangle (starts/goals may lie on its edge)
+/// has finite W; small so that a curve cannot squeeze between wall and rectangle.
+inline constexpr double kWallGap = 1e-3;
+/// Half-thickness (beta of eq. 16 across the wall) of each wall superellipse. Only the inner
+/// face matters; a thick wall keeps R well conditioned along the face.
+inline constexpr double kWallHalfThickness = 0.5;
+/// Superellipse exponent eta of eq. 16 (R uses power 2*eta). 4 gives nearly rectangular
+/// walls whose term decays fast into the interior (so walls barely bend the curve far away).
+inline constexpr int kWallEta = 4;
+/// Walls extend past the rectangle's corners by this much on each end, so that the four
+/// prohibited areas overlap and the corners are closed.
+inline constexpr double kWallCornerOverlap = 0.25;
+
+// ---------------------------------------------------------------------------------------
+// Repulsion rule (repulsion.cpp). |p_i| = kObstacleRepulsionGain * s * r_i^3, where s is the
+// gradient norm of the linear part of G (see tracker.hpp). Reason: for a curve meeting an
+// obstacle head-on, the level set p/(2C) = s*d keeps a clearance proportional to r_i when
+// p ~ s r^3 (d^3 scaling), independent of the leg's direction and length, and the far field
+// sum over many small obstacles stays small (it scales with r^3 / d^2).
+
+/// Gain of the obstacle rule: the head-on "bubble" radius is about beta*r with
+/// p = 2 s r^3 beta (beta^2 - 1); beta = 1.5 gives 3.75.
+inline constexpr double kObstacleRepulsionGain = 3.75;
+/// |p| of each wall: kWallRepulsionGain * s. The wall term near its face is about
+/// p * beta / (4 eta delta) at distance delta; with this gain the curve is deflected a few
+/// hundredths before the wall while the interior stays almost untouched.
+inline constexpr double kWallRepulsionGain = 2e-3;
+/// Obstacles whose centre lies within this signed distance of the line A->B (relative to
+/// their radius) are "on the line": ties are broken deterministically (see repulsion.cpp).
+inline constexpr double kOnLineTieFraction = 1e-9;
+
+// ---------------------------------------------------------------------------------------
+// Spherical algorithm (eqs. 10-14)
+
+/// Eq. 14: corrector tolerance. Applied to the residuals expressed as first-order distances
+/// (|H_i| / |grad_xy H_i| and |S| / (2 r)), in normalised units.
+inline constexpr double kNewtonTolerance = 1e-6;
+/// Paper: j_max = 20 Newton-Raphson iterations (eq. 13).
+inline constexpr int kNewtonMaxIterations = 20;
+/// Newton iterations after which a step counts as "hard" (no radius growth).
+inline constexpr int kNewtonEasyIterations = 3;
+/// |det J| / (product of row norms) below this is a singular Jacobian (eq. 13).
+inline constexpr double kSingularJacobianRcond = 1e-14;
+
+/// Initial sphere radius when the caller gives none (normalised units).
+inline constexpr double kInitialStep = 2e-3;
+/// Largest sphere radius. Bounds the chord error where the field is almost flat.
+inline constexpr double kMaxStep = 0.04;
+/// Smallest sphere radius before the step is declared impossible.
+inline constexpr double kMinStep = 1e-10;
+/// Radius growth after kEasyStepsBeforeGrowth easy steps (Bertini: x2 after 5 successes).
+inline constexpr double kStepGrowth = 1.6;
+inline constexpr int kEasyStepsBeforeGrowth = 2;
+/// Radius shrink on a failed step (predictor blocked, divergence, reversion, chord hit).
+inline constexpr double kStepShrink = 0.5;
+/// Consecutive failed attempts of one step before the tracker gives up on it.
+inline constexpr int kMaxStepRetries = 48;
+/// Minimum cosine between the tangent and the accepted chord direction. Larger angles mean
+/// the step jumped (to another branch or across a turn): reject and shrink.
+inline constexpr double kMinChordCos = 0.8;
+/// Minimum cosine between consecutive unit tangents. Sharper turns are retried smaller.
+inline constexpr double kMinTangentCos = 0.7;
+/// Cosine above which a step counts as easy (curve nearly straight at this radius).
+inline constexpr double kEasyTangentCos = 0.995;
+
+/// Steps per traced curve when the caller gives no limit.
+inline constexpr std::uint32_t kDefaultMaxSteps = 200'000;
+/// The StopCondition (deadline / cancel) is polled every this many steps (and at step 0).
+inline constexpr std::uint32_t kStopPollInterval = 16;
+/// Stagnation: the curve is given up when its arc length since the best distance to B last
+/// improved exceeds kStagnationArcFactor * |AB| + kStagnationArcSlack. The paper's paths are
+/// at most ~2x the direct distance; a curve that wanders 8x without approaching is cycling.
+inline constexpr double kStagnationArcFactor = 8.0;
+inline constexpr double kStagnationArcSlack = 2.0;
+/// The curve may not leave the box spanned by the field and A, B, grown by this margin
+/// (lambda is affine in position, so this is the "lambda range" check).
+inline constexpr double kEscapeMargin = 1.0;
+/// The crossing of lambda = 1 is accepted as reaching B when it is this close to B
+/// (in units of the current sphere radius, plus kGoalAbsTolerance).
+inline constexpr double kGoalCaptureFactor = 2.0;
+inline constexpr double kGoalAbsTolerance = 1e-7;
+
+}  // namespace hppm::common::tuning
