@@ -1,0 +1,327 @@
+#include "strategy_grid.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <queue>
+#include <sstream>
+
+namespace hppm::common::detail {
+
+void CellBits::setRange(std::size_t first, std::size_t last) {
+  std::size_t w0 = first >> 6, w1 = last >> 6;
+  const std::uint64_t lo = ~std::uint64_t{0} << (first & 63);
+  const std::uint64_t hi = ~std::uint64_t{0} >> (63 - (last & 63));
+  if (w0 == w1) {
+    words_[w0] |= lo & hi;
+    return;
+  }
+  words_[w0] |= lo;
+  for (std::size_t w = w0 + 1; w < w1; ++w) words_[w] = ~std::uint64_t{0};
+  words_[w1] |= hi;
+}
+
+FreeSpaceGrid::FreeSpaceGrid(const ConfigSpace& space, int cells_per_side, double clearance)
+    : origin_(space.bounds.min) {
+  const double w = space.bounds.width(), h = space.bounds.height();
+  const double side = std::max(w, h) / std::max(cells_per_side, 1);
+  nx_ = std::max(1, static_cast<int>(std::ceil(w / side - 1e-9)));
+  ny_ = std::max(1, static_cast<int>(std::ceil(h / side - 1e-9)));
+  cw_ = w / nx_;
+  ch_ = h / ny_;
+  over_.reset(cells());
+  under_.reset(cells());
+  const double scale = std::max(w, h);
+  for (const Circle& c : space.circles) {
+    // Under: mark every cell the (slightly inflated) disk touches.
+    const double ru = (c.r + clearance) * (1.0 + 1e-12) + 1e-12 * scale;
+    // Over: mark cells whose four corners are strictly inside the (slightly shrunk) disk.
+    const double ro = c.r * (1.0 - 1e-12) - 1e-12 * scale;
+    const int j0 = std::max(0, static_cast<int>(std::floor((c.y - ru - origin_.y) / ch_)));
+    const int j1 = std::min(ny_ - 1, static_cast<int>(std::floor((c.y + ru - origin_.y) / ch_)));
+    for (int j = j0; j <= j1; ++j) {
+      const double y0 = origin_.y + j * ch_, y1 = y0 + ch_;
+      const double dy_min = (c.y >= y0 && c.y <= y1) ? 0.0 : std::min(std::abs(y0 - c.y),
+                                                                      std::abs(y1 - c.y));
+      if (dy_min <= ru) {
+        const double hw = std::sqrt(std::max(ru * ru - dy_min * dy_min, 0.0));
+        const double xa = std::floor((c.x - hw - origin_.x) / cw_);
+        const double xb = std::floor((c.x + hw - origin_.x) / cw_);
+        if (xb >= 0.0 && xa <= nx_ - 1) {
+          const int i0 = std::max(0, static_cast<int>(xa));
+          const int i1 = std::min(nx_ - 1, static_cast<int>(xb));
+          under_.setRange(index(i0, j), index(i1, j));
+        }
+      }
+      const double dy_max = std::max(std::abs(y0 - c.y), std::abs(y1 - c.y));
+      if (ro > 0.0 && dy_max < ro) {
+        const double hw = std::sqrt(ro * ro - dy_max * dy_max);
+        const double xa = std::ceil((c.x - hw - origin_.x) / cw_);        // first cell x0 >= ..
+        const double xb = std::floor((c.x + hw - origin_.x) / cw_) - 1.0;  // last cell x1 <= ..
+        if (xb >= xa && xb >= 0.0 && xa <= nx_ - 1) {
+          const int i0 = std::max(0, static_cast<int>(xa));
+          const int i1 = std::min(nx_ - 1, static_cast<int>(xb));
+          if (i0 <= i1) over_.setRange(index(i0, j), index(i1, j));
+        }
+      }
+    }
+  }
+}
+
+void FreeSpaceGrid::cellOf(Vec2 p, int& i, int& j) const {
+  i = std::clamp(static_cast<int>(std::floor((p.x - origin_.x) / cw_)), 0, nx_ - 1);
+  j = std::clamp(static_cast<int>(std::floor((p.y - origin_.y) / ch_)), 0, ny_ - 1);
+}
+
+namespace {
+
+/// 4-connected flood fill over cells not blocked in the over-approximation.
+std::size_t floodOver(const FreeSpaceGrid& g, std::size_t from, CellBits& seen,
+                      std::vector<std::uint32_t>& queue) {
+  seen.reset(g.cells());
+  queue.clear();
+  if (g.overBlocked(from)) return 0;
+  seen.set(from);
+  queue.push_back(static_cast<std::uint32_t>(from));
+  const int nx = g.nx(), ny = g.ny();
+  for (std::size_t head = 0; head < queue.size(); ++head) {
+    const std::uint32_t c = queue[head];
+    const int i = static_cast<int>(c % nx), j = static_cast<int>(c / nx);
+    auto visit = [&](int a, int b) {
+      if (a < 0 || b < 0 || a >= nx || b >= ny) return;
+      const std::size_t n = g.index(a, b);
+      if (seen.test(n) || g.overBlocked(n)) return;
+      seen.set(n);
+      queue.push_back(static_cast<std::uint32_t>(n));
+    };
+    visit(i - 1, j);
+    visit(i + 1, j);
+    visit(i, j - 1);
+    visit(i, j + 1);
+  }
+  return queue.size();
+}
+
+std::string fmt(double v) {
+  std::ostringstream s;
+  s.precision(6);
+  s << v;
+  return s.str();
+}
+
+}  // namespace
+
+SeparationProof proveSeparated(const FreeSpaceGrid& grid, const ConfigSpace& space,
+                               const CircleIndex& index, Vec2 start, Vec2 goal) {
+  SeparationProof proof;
+  int si, sj, gi, gj;
+  grid.cellOf(start, si, sj);
+  grid.cellOf(goal, gi, gj);
+  const std::size_t s = grid.index(si, sj), g = grid.index(gi, gj);
+  if (grid.overBlocked(s) || grid.overBlocked(g)) return proof;  // cannot happen for free points
+  CellBits seen;
+  std::vector<std::uint32_t> queue;
+  const std::size_t from_start = floodOver(grid, s, seen, queue);
+  if (seen.test(g)) return proof;
+  proof.separated = true;
+
+  // Describe the smaller component: the frontier of blocked cells around it and the circles
+  // that cover them entirely are the chain that closes it off.
+  std::vector<std::uint32_t> comp = queue;
+  CellBits comp_seen = seen;
+  bool enclosed_is_goal = false;
+  {
+    CellBits seen_g;
+    std::vector<std::uint32_t> queue_g;
+    const std::size_t from_goal = floodOver(grid, g, seen_g, queue_g);
+    if (from_goal <= from_start) {
+      comp = std::move(queue_g);
+      comp_seen = std::move(seen_g);
+      enclosed_is_goal = true;
+    }
+  }
+  const int nx = grid.nx(), ny = grid.ny();
+  bool left = false, right = false, bottom = false, top = false;
+  std::vector<std::uint32_t> ids;
+  CellBits frontier_done;
+  frontier_done.reset(grid.cells());
+  for (const std::uint32_t c : comp) {
+    const int i = static_cast<int>(c % nx), j = static_cast<int>(c / nx);
+    left |= i == 0;
+    right |= i == nx - 1;
+    bottom |= j == 0;
+    top |= j == ny - 1;
+    const int nb[4][2] = {{i - 1, j}, {i + 1, j}, {i, j - 1}, {i, j + 1}};
+    for (const auto& q : nb) {
+      if (q[0] < 0 || q[1] < 0 || q[0] >= nx || q[1] >= ny) continue;
+      const std::size_t n = grid.index(q[0], q[1]);
+      if (!grid.overBlocked(n) || frontier_done.test(n)) continue;
+      frontier_done.set(n);
+      const Bounds cb = grid.cellBounds(q[0], q[1]);
+      std::int64_t best = -1;
+      index.forEachInBox(cb, [&](std::uint32_t k) {
+        const Circle& cc = space.circles[k];
+        const double r2 = cc.r * cc.r;
+        auto in = [&](double x, double y) {
+          return (x - cc.x) * (x - cc.x) + (y - cc.y) * (y - cc.y) < r2;
+        };
+        if (in(cb.min.x, cb.min.y) && in(cb.max.x, cb.min.y) && in(cb.min.x, cb.max.y) &&
+            in(cb.max.x, cb.max.y) && (best < 0 || k < best)) {
+          best = k;
+        }
+      });
+      if (best >= 0) ids.push_back(static_cast<std::uint32_t>(best));
+    }
+  }
+  std::sort(ids.begin(), ids.end());
+  ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
+
+  std::ostringstream m;
+  const Vec2 p = enclosed_is_goal ? goal : start;
+  m << "start (" << fmt(start.x) << ", " << fmt(start.y) << ") and goal (" << fmt(goal.x)
+    << ", " << fmt(goal.y) << ") lie in different free components: the "
+    << (enclosed_is_goal ? "goal" : "start") << " (" << fmt(p.x) << ", " << fmt(p.y)
+    << ") is enclosed by a chain of " << ids.size() << " overlapping circles (ids ";
+  const std::size_t shown = std::min<std::size_t>(ids.size(), 12);
+  for (std::size_t k = 0; k < shown; ++k) m << (k ? ", " : "") << ids[k];
+  if (shown < ids.size()) m << ", ...";
+  m << ")";
+  std::vector<const char*> sides;
+  if (top) sides.push_back("top");
+  if (right) sides.push_back("right");
+  if (bottom) sides.push_back("bottom");
+  if (left) sides.push_back("left");
+  if (sides.empty()) {
+    m << " forming a closed ring";
+  } else {
+    m << " closed against the ";
+    for (std::size_t k = 0; k < sides.size(); ++k) {
+      m << (k == 0 ? "" : (k + 1 == sides.size() ? " and " : ", ")) << sides[k];
+    }
+    m << (sides.size() == 1 ? " side" : " sides");
+  }
+  m << " (proved on a " << nx << "x" << ny << " over-approximation of free space)";
+  proof.reason = m.str();
+  return proof;
+}
+
+namespace {
+
+/// A roadmap cell near p whose centre p sees along an exactly free segment, or -1.
+std::int64_t attachCell(const FreeSpaceGrid& g, const CircleIndex& index, Vec2 p) {
+  int pi, pj;
+  g.cellOf(p, pi, pj);
+  if (g.underFree(g.index(pi, pj))) return static_cast<std::int64_t>(g.index(pi, pj));
+  // Rings of growing radius, nearest centre first within a ring (deterministic order).
+  for (int ring = 1; ring <= 3; ++ring) {
+    std::int64_t best = -1;
+    double best_d = std::numeric_limits<double>::infinity();
+    for (int j = pj - ring; j <= pj + ring; ++j) {
+      for (int i = pi - ring; i <= pi + ring; ++i) {
+        if (std::max(std::abs(i - pi), std::abs(j - pj)) != ring) continue;
+        if (i < 0 || j < 0 || i >= g.nx() || j >= g.ny()) continue;
+        const std::size_t c = g.index(i, j);
+        if (!g.underFree(c)) continue;
+        const double d = distance(p, g.centre(i, j));
+        if (d < best_d && index.segmentFree(p, g.centre(i, j))) {
+          best_d = d;
+          best = static_cast<std::int64_t>(c);
+        }
+      }
+    }
+    if (best >= 0) return best;
+  }
+  return -1;
+}
+
+}  // namespace
+
+std::optional<Polyline> roadmapPath(const FreeSpaceGrid& grid, const CircleIndex& index,
+                                    Vec2 start, Vec2 goal, const StopCondition& stop,
+                                    StatusCode& stop_code) {
+  stop_code = StatusCode::Ok;
+  const std::int64_t s = attachCell(grid, index, start);
+  const std::int64_t t = attachCell(grid, index, goal);
+  if (s < 0 || t < 0) return std::nullopt;
+  const int nx = grid.nx(), ny = grid.ny();
+  const double cw = grid.cellWidth(), ch = grid.cellHeight(), cd = std::hypot(cw, ch);
+  const int ti = static_cast<int>(t % nx), tj = static_cast<int>(t / nx);
+  auto heuristic = [&](int i, int j) {
+    const int a = std::abs(i - ti), b = std::abs(j - tj);
+    return a > b ? b * cd + (a - b) * cw : a * cd + (b - a) * ch;
+  };
+  const std::size_t n = grid.cells();
+  std::vector<double> gcost(n, std::numeric_limits<double>::infinity());
+  std::vector<std::int32_t> parent(n, -1);
+  CellBits closed;
+  closed.reset(n);
+  // Ties on f are broken toward the larger g (deeper nodes first): on a grid metric many
+  // paths tie and this keeps the search on one of them instead of flooding the band.
+  struct Entry {
+    double f, g;
+    std::uint32_t c;
+    bool operator>(const Entry& o) const {
+      if (f != o.f) return f > o.f;
+      if (g != o.g) return g < o.g;
+      return c > o.c;
+    }
+  };
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<>> open;
+  gcost[s] = 0.0;
+  open.push({heuristic(static_cast<int>(s % nx), static_cast<int>(s / nx)), 0.0,
+             static_cast<std::uint32_t>(s)});
+  std::size_t pops = 0;
+  bool found = false;
+  while (!open.empty()) {
+    const std::uint32_t c = open.top().c;
+    open.pop();
+    if (closed.test(c)) continue;
+    closed.set(c);
+    if (static_cast<std::int64_t>(c) == t) {
+      found = true;
+      break;
+    }
+    if ((++pops & 1023u) == 0) {
+      stop_code = stop.check();
+      if (stop_code != StatusCode::Ok) return std::nullopt;
+    }
+    const int i = static_cast<int>(c % nx), j = static_cast<int>(c / nx);
+    auto freeAt = [&](int a, int b) {
+      return a >= 0 && b >= 0 && a < nx && b < ny && grid.underFree(grid.index(a, b));
+    };
+    for (int dj = -1; dj <= 1; ++dj) {
+      for (int di = -1; di <= 1; ++di) {
+        if (di == 0 && dj == 0) continue;
+        const int a = i + di, b = j + dj;
+        if (!freeAt(a, b)) continue;
+        if (di != 0 && dj != 0 && (!freeAt(i + di, j) || !freeAt(i, j + dj))) continue;
+        const std::size_t m = grid.index(a, b);
+        if (closed.test(m)) continue;
+        const double step = (di != 0 && dj != 0) ? cd : (di != 0 ? cw : ch);
+        const double ng = gcost[c] + step;
+        if (ng < gcost[m]) {
+          gcost[m] = ng;
+          parent[m] = static_cast<std::int32_t>(c);
+          open.push({ng + heuristic(a, b), ng, static_cast<std::uint32_t>(m)});
+        }
+      }
+    }
+  }
+  if (!found) return std::nullopt;
+  Polyline cells;
+  for (std::int64_t c = t; c >= 0; c = parent[c]) {
+    cells.push_back(grid.centre(static_cast<int>(c % nx), static_cast<int>(c / nx)));
+    if (c == s) break;
+  }
+  std::reverse(cells.begin(), cells.end());
+  Polyline path;
+  path.reserve(cells.size() + 2);
+  path.push_back(start);
+  for (const Vec2& p : cells) {
+    if (!(p == path.back())) path.push_back(p);
+  }
+  if (!(goal == path.back())) path.push_back(goal);
+  return path;
+}
+
+}  // namespace hppm::common::detail

@@ -1,0 +1,91 @@
+#pragma once
+/// @file strategy_grid.hpp
+/// Free-space grids for the robust strategy (private).
+///
+/// One uniform grid over the shrunk bounds holds two bitsets:
+/// - `over`  : a cell is blocked only when it lies entirely inside one grown circle (all four
+///             corners inside the same closed disk; a disk is convex). Every free point lies in
+///             an unblocked cell, so the unblocked cells OVER-approximate free space. If a
+///             4-connected flood fill from the start cell cannot reach the goal cell, start and
+///             goal are provably in different free components (no_path).
+/// - `under` : a cell is free only when no grown circle (+ clearance) touches it. Free cells
+///             UNDER-approximate free space; a polyline through centres of 4-adjacent free
+///             cells (diagonal moves only when both side cells are free) is an exactly free
+///             path: the roadmap.
+/// Rasterisation works row by row with word-wide bit ranges; no per-cell allocation.
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "hppm/common/geometry.hpp"
+#include "hppm/common/map.hpp"
+#include "hppm/common/stop_condition.hpp"
+#include "strategy_circle_index.hpp"
+
+namespace hppm::common::detail {
+
+/// A plain bitset over the grid cells.
+class CellBits {
+public:
+  void reset(std::size_t n) { words_.assign((n + 63) / 64, 0); }
+  bool test(std::size_t i) const { return (words_[i >> 6] >> (i & 63)) & 1u; }
+  void set(std::size_t i) { words_[i >> 6] |= std::uint64_t{1} << (i & 63); }
+  /// Sets bits [first, last] (inclusive).
+  void setRange(std::size_t first, std::size_t last);
+
+private:
+  std::vector<std::uint64_t> words_;
+};
+
+class FreeSpaceGrid {
+public:
+  /// Rasterises `space` at about `cells_per_side` cells along the longer side.
+  FreeSpaceGrid(const ConfigSpace& space, int cells_per_side, double clearance);
+
+  int nx() const { return nx_; }
+  int ny() const { return ny_; }
+  std::size_t cells() const { return static_cast<std::size_t>(nx_) * ny_; }
+  std::size_t index(int i, int j) const { return static_cast<std::size_t>(j) * nx_ + i; }
+  double cellWidth() const { return cw_; }
+  double cellHeight() const { return ch_; }
+  /// The cell containing p (clamped into the grid).
+  void cellOf(Vec2 p, int& i, int& j) const;
+  Vec2 centre(int i, int j) const {
+    return {origin_.x + (i + 0.5) * cw_, origin_.y + (j + 0.5) * ch_};
+  }
+  Bounds cellBounds(int i, int j) const {
+    return {{origin_.x + i * cw_, origin_.y + j * ch_},
+            {origin_.x + (i + 1) * cw_, origin_.y + (j + 1) * ch_}};
+  }
+  bool overBlocked(std::size_t c) const { return over_.test(c); }
+  bool underFree(std::size_t c) const { return !under_.test(c); }
+
+private:
+  Vec2 origin_;
+  double cw_ = 1.0, ch_ = 1.0;
+  int nx_ = 1, ny_ = 1;
+  CellBits over_;   // set = entirely inside one grown circle
+  CellBits under_;  // set = touched by a grown circle (+ clearance)
+};
+
+/// Outcome of the over-approximation connectivity test.
+struct SeparationProof {
+  bool separated = false;
+  std::string reason;  ///< names the circles closing the chain and the sides it closes against
+};
+
+/// Flood fill on the over-approximation. `separated` is true only when provable.
+SeparationProof proveSeparated(const FreeSpaceGrid& grid, const ConfigSpace& space,
+                               const CircleIndex& index, Vec2 start, Vec2 goal);
+
+/// A* on the under-approximation (8-connected, no corner cutting). The result runs from
+/// exactly `start` to exactly `goal` through cell centres; every segment is exactly free
+/// (checked with `index` where it leaves the cell graph). nullopt when no roadmap path exists
+/// at this resolution; Timeout/Cancelled are reported through `stop_code`.
+std::optional<Polyline> roadmapPath(const FreeSpaceGrid& grid, const CircleIndex& index,
+                                    Vec2 start, Vec2 goal, const StopCondition& stop,
+                                    StatusCode& stop_code);
+
+}  // namespace hppm::common::detail

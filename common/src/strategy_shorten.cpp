@@ -1,0 +1,118 @@
+#include "strategy_shorten.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace hppm::common::detail {
+
+Polyline shortcutPath(const Polyline& path, const CircleIndex& index) {
+  if (path.size() <= 2) return path;
+  // Visibility along a polyline is not monotone: after the first blocked vertex keep looking a
+  // few vertices further before settling (cheap and catches most longer jumps).
+  constexpr int kLookAhead = 8;
+  Polyline out;
+  out.reserve(path.size());
+  out.push_back(path.front());
+  std::size_t i = 0;
+  const std::size_t n = path.size();
+  while (i + 1 < n) {
+    std::size_t best = i + 1;
+    int misses = 0;
+    for (std::size_t k = i + 2; k < n; ++k) {
+      if (index.segmentFree(path[i], path[k])) {
+        best = k;
+        misses = 0;
+      } else if (++misses > kLookAhead) {
+        break;
+      }
+    }
+    out.push_back(path[best]);
+    i = best;
+  }
+  return out;
+}
+
+namespace {
+
+/// Slides p[k] toward the foot of its perpendicular on the chord p[k-1]p[k+1], as far as both
+/// adjacent segments stay free (bisection). @return true when it moved.
+bool relaxVertex(Polyline& p, std::size_t k, const CircleIndex& index) {
+  const Vec2 a = p[k - 1], b = p[k + 1], v = p[k];
+  const Vec2 d = b - a;
+  const double len2 = dot(d, d);
+  double s = len2 > 0.0 ? dot(v - a, d) / len2 : 0.0;
+  s = std::clamp(s, 0.0, 1.0);
+  const Vec2 m = a + s * d;
+  const Vec2 move = m - v;
+  if (norm(move) < 1e-12 * (1.0 + norm(d))) return false;
+  auto ok = [&](double t) {
+    const Vec2 q = v + t * move;
+    return index.segmentFree(a, q) && index.segmentFree(q, b);
+  };
+  double lo = 0.0, hi = 1.0;
+  if (ok(1.0)) {
+    lo = 1.0;
+  } else {
+    for (int it = 0; it < 12; ++it) {
+      const double mid = 0.5 * (lo + hi);
+      if (ok(mid)) lo = mid; else hi = mid;
+    }
+  }
+  if (lo <= 0.0) return false;
+  p[k] = v + lo * move;
+  return true;
+}
+
+}  // namespace
+
+Polyline shortenPath(const Polyline& path, const CircleIndex& index, const StopCondition& stop,
+                     int max_passes, double rel_tol) {
+  Polyline p = shortcutPath(path, index);
+  if (p.size() <= 2) return p;
+  std::vector<char> active(p.size(), 1);
+  double length = polylineLength(p);
+  for (int pass = 0; pass < max_passes; ++pass) {
+    if (stop.check() != StatusCode::Ok) break;
+    // Drop vertices whose neighbours see each other, then relax the rest.
+    bool removed = false;
+    {
+      Polyline q;
+      std::vector<char> qa;
+      q.reserve(p.size());
+      q.push_back(p.front());
+      qa.push_back(0);
+      for (std::size_t k = 1; k + 1 < p.size(); ++k) {
+        if (active[k] && index.segmentFree(q.back(), p[k + 1])) {
+          removed = true;
+          if (qa.size() > 1) qa.back() = 1;  // its neighbours may move now
+          continue;
+        }
+        q.push_back(p[k]);
+        qa.push_back(static_cast<char>(active[k] || removed));
+        removed = false;
+      }
+      q.push_back(p.back());
+      qa.push_back(0);
+      p.swap(q);
+      active.swap(qa);
+    }
+    std::vector<char> next(p.size(), 0);
+    bool any = false;
+    for (std::size_t k = 1; k + 1 < p.size(); ++k) {
+      if (!active[k]) continue;
+      if (relaxVertex(p, k, index)) {
+        any = true;
+        next[k - 1] = next[k] = next[k + 1] = 1;
+      }
+    }
+    next.front() = next.back() = 0;
+    active.swap(next);
+    const double now = polylineLength(p);
+    const bool small_gain = length - now < rel_tol * now;
+    length = now;
+    if (!any || small_gain) break;
+  }
+  return shortcutPath(p, index);
+}
+
+}  // namespace hppm::common::detail
