@@ -8,6 +8,8 @@
 #include <cmath>
 #include <fstream>
 #include <sstream>
+#include <utility>
+#include <vector>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -31,13 +33,95 @@ struct ParseError {
 
 std::string typeText(const Json& j) { return j.type_name(); }
 
+/// Builds the DOM through nlohmann's SAX interface while tracking the field path of the
+/// value being read. nlohmann rejects a number literal that overflows a double (1e400) during
+/// parsing, before any DOM exists; only here do we still know which field it was, so the
+/// error can name it like every other non-finite number.
+class DocumentBuilder {
+public:
+  Json root;
+
+  bool null() { return put(nullptr); }
+  bool boolean(bool v) { return put(v); }
+  bool number_integer(Json::number_integer_t v) { return put(v); }
+  bool number_unsigned(Json::number_unsigned_t v) { return put(v); }
+  bool number_float(Json::number_float_t v, const std::string&) { return put(v); }
+  bool string(Json::string_t& v) { return put(std::move(v)); }
+  bool binary(Json::binary_t& v) { return put(Json::binary(std::move(v))); }
+  bool start_object(std::size_t) { return open(Json::object()); }
+  bool start_array(std::size_t) { return open(Json::array()); }
+  bool end_object() { return close(); }
+  bool end_array() { return close(); }
+  bool key(Json::string_t& k) {
+    keys_.back() = k;
+    return true;
+  }
+
+  bool parse_error(std::size_t position, const std::string& last_token,
+                   const Json::exception& ex) {
+    if (ex.id == 406) {  // out_of_range.406: number overflow
+      const bool negative = !last_token.empty() && last_token.front() == '-';
+      fail(pendingPath(), std::string("must be finite (got ") + (negative ? "-inf" : "inf") + ")");
+    }
+    throw ParseError{"JSON syntax error at byte " + std::to_string(position) + ": " + ex.what()};
+  }
+
+private:
+  std::vector<Json*> stack_;         // open containers, outermost first
+  std::vector<std::string> keys_;    // per open container: current key (objects)
+  std::vector<std::string> parts_;   // per open container: its own path component
+
+  std::string component() const {
+    if (stack_.empty()) return "";
+    const Json& top = *stack_.back();
+    if (top.is_array()) return "[" + std::to_string(top.size()) + "]";
+    return (stack_.size() == 1 ? "" : ".") + keys_.back();
+  }
+  std::string pendingPath() const {
+    std::string path;
+    for (const auto& p : parts_) path += p;
+    path += component();
+    return path.empty() ? "(document)" : path;
+  }
+  Json* insert(Json value) {
+    if (stack_.empty()) {
+      root = std::move(value);
+      return &root;
+    }
+    Json& top = *stack_.back();
+    if (top.is_array()) {
+      top.push_back(std::move(value));
+      return &top.back();
+    }
+    Json& slot = top[keys_.back()];  // a repeated key keeps the last value, as nlohmann does
+    slot = std::move(value);
+    return &slot;
+  }
+  template <typename T>
+  bool put(T&& v) {
+    insert(Json(std::forward<T>(v)));
+    return true;
+  }
+  bool open(Json container) {
+    std::string part = component();
+    stack_.push_back(insert(std::move(container)));
+    keys_.emplace_back();
+    parts_.push_back(std::move(part));
+    return true;
+  }
+  bool close() {
+    stack_.pop_back();
+    keys_.pop_back();
+    parts_.pop_back();
+    return true;
+  }
+};
+
 /// Parses text into a document; syntax errors name the byte offset.
 Json parseDocument(std::string_view text) {
-  try {
-    return Json::parse(text.begin(), text.end());
-  } catch (const Json::parse_error& e) {
-    throw ParseError{"JSON syntax error at byte " + std::to_string(e.byte) + ": " + e.what()};
-  }
+  DocumentBuilder builder;
+  Json::sax_parse(text.begin(), text.end(), &builder);
+  return std::move(builder.root);
 }
 
 const Json& member(const Json& obj, const char* key, const std::string& field) {
