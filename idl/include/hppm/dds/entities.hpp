@@ -1,0 +1,220 @@
+#pragma once
+/// @file entities.hpp
+/// RAII wrappers over the Cyclone DDS C API (participant, typed readers and writers, guard
+/// condition, waitset). This header does not include dds/dds.h: entities are plain int32
+/// handles and messages are the plain structs of messages.hpp.
+///
+/// Typical server loop:
+///
+///   auto participant = Participant::create(domain_id);          // Result<Participant>
+///   auto requests = Reader<PlanRequestMsg>::create(*participant, {limits});
+///   auto replies  = Writer<PlanReplyMsg>::create(*participant);
+///   auto stop     = GuardCondition::create(*participant);
+///   auto ws       = WaitSet::create(*participant);
+///   ws->attach(*requests, 1); ws->attach(*stop, 2);
+///   while (...) {
+///     for (auto token : ws->wait(std::chrono::milliseconds(100))) ...
+///     for (auto& in : requests->take()) {
+///       if (!in.status) reply with in.status (in.msg has client_id/seq) ...
+///     }
+///   }
+///
+/// Every message type belongs to exactly one topic (qos.hpp), so Reader<PlanRequestMsg> reads
+/// hppm/plan_request with that topic's QoS. Each reader/writer creates its own topic entity
+/// (needed for per-reader content filters).
+///
+/// Thread-safety: all operations may be called from any thread (Cyclone's API is thread-safe);
+/// take() on one reader from several threads is safe but splits the samples between them.
+/// Objects are move-only; destroying one deletes its DDS entities (a participant deletes
+/// everything it contains, so destroy readers/writers first or together).
+/// No function throws except on std::bad_alloc.
+
+#include <chrono>
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "hppm/common/status.hpp"
+#include "hppm/dds/messages.hpp"
+#include "hppm/dds/qos.hpp"
+
+namespace hppm::dds {
+
+/// A DDS entity handle (dds_entity_t).
+using Entity = std::int32_t;
+
+/// A domain participant. Honours CYCLONEDDS_URI (the loopback profile in tests).
+class Participant {
+public:
+  /// Creates a participant on `domain_id`. @return Internal naming the DDS error on failure.
+  static common::Result<Participant> create(std::uint32_t domain_id);
+
+  Participant(Participant&& other) noexcept;
+  Participant& operator=(Participant&& other) noexcept;
+  Participant(const Participant&) = delete;
+  Participant& operator=(const Participant&) = delete;
+  ~Participant();
+
+  Entity handle() const noexcept { return handle_; }
+  std::uint32_t domainId() const noexcept { return domain_id_; }
+
+private:
+  Participant(Entity handle, std::uint32_t domain_id) : handle_(handle), domain_id_(domain_id) {}
+  Entity handle_ = 0;
+  std::uint32_t domain_id_ = 0;
+};
+
+/// Options of a Reader.
+struct ReaderOptions {
+  Limits limits;  ///< applied on receipt (RequestTooLarge)
+  /// Content filter: deliver only samples whose client_id equals this. Only for the
+  /// client-addressed topics (PlanReplyMsg, MapUploadAckMsg); ignored for the others.
+  std::optional<ClientId> only_client;
+};
+
+/// One received sample after conversion.
+template <typename M>
+struct Received {
+  /// The message. When status is not Ok, the key fields (client_id, seq; map_id when it
+  /// was readable) are still filled so the receiver can answer with `status`.
+  M msg;
+  /// Ok, or why the sample was rejected on receipt: InvalidRequest / InvalidMap /
+  /// InvalidOption / RequestTooLarge, the message naming the field.
+  common::Status status;
+  /// Instance handle of the writer that wrote it: changes when the peer process restarts.
+  std::uint64_t publication_handle = 0;
+};
+
+/// A typed reader. M is one of MapUploadMsg, MapUploadAckMsg, MapEntryMsg, PlanRequestMsg,
+/// PlanReplyMsg, ServerStatusMsg.
+template <typename M>
+class Reader {
+public:
+  /// Creates the topic entity, the reader (QoS from topicQos()) and a read condition.
+  /// @return Internal naming the DDS error on failure.
+  static common::Result<Reader> create(const Participant& participant,
+                                       ReaderOptions options = {});
+
+  Reader(Reader&& other) noexcept;
+  Reader& operator=(Reader&& other) noexcept;
+  Reader(const Reader&) = delete;
+  Reader& operator=(const Reader&) = delete;
+  ~Reader();
+
+  /// Takes up to `max_samples` samples (loaned, returned before this returns), converts and
+  /// validates each. Instance-state notifications (dispose/unregister, no data) are consumed
+  /// and not returned. Never blocks.
+  std::vector<Received<M>> take(std::size_t max_samples = 32);
+
+  /// Writers currently matched (subscription-matched current count).
+  std::uint32_t matchedWriters() const;
+  /// Writers currently alive by their liveliness QoS (drops ~1 lease after a kill -9).
+  std::uint32_t aliveWriters() const;
+
+  Entity handle() const noexcept { return reader_; }
+  /// A read condition that is triggered while any sample is in the reader (attach to a WaitSet).
+  Entity readCondition() const noexcept { return read_condition_; }
+
+private:
+  Reader() = default;
+  void release() noexcept;
+  Entity topic_ = 0;
+  Entity reader_ = 0;
+  Entity read_condition_ = 0;
+  Limits limits_;
+  std::unique_ptr<ClientId> filter_client_;  // stable address: the filter's argument
+};
+
+/// A typed writer (QoS from topicQos()). For request/reply topics every write is followed
+/// by an unregister of the instance, so instance tables stay bounded.
+template <typename M>
+class Writer {
+public:
+  /// @return Internal naming the DDS error on failure.
+  static common::Result<Writer> create(const Participant& participant);
+
+  Writer(Writer&& other) noexcept;
+  Writer& operator=(Writer&& other) noexcept;
+  Writer(const Writer&) = delete;
+  Writer& operator=(const Writer&) = delete;
+  ~Writer();
+
+  /// Converts and writes. @return Ok; InvalidRequest / RequestTooLarge when the message
+  /// does not fit the wire type (names the field); Timeout when the write blocked longer than
+  /// the topic's max_blocking_ms; Internal for other DDS errors.
+  common::Status write(const M& msg);
+
+  /// The writer's GUID as 16 bytes (used as the client id of a client's request writer).
+  ClientId guid() const;
+  /// Readers currently matched (publication-matched current count).
+  std::uint32_t matchedReaders() const;
+
+  Entity handle() const noexcept { return writer_; }
+
+private:
+  Writer() = default;
+  void release() noexcept;
+  Entity topic_ = 0;
+  Entity writer_ = 0;
+};
+
+/// A condition the application triggers (to wake a WaitSet, e.g. on shutdown).
+class GuardCondition {
+public:
+  static common::Result<GuardCondition> create(const Participant& participant);
+  GuardCondition(GuardCondition&& other) noexcept;
+  GuardCondition& operator=(GuardCondition&& other) noexcept;
+  GuardCondition(const GuardCondition&) = delete;
+  GuardCondition& operator=(const GuardCondition&) = delete;
+  ~GuardCondition();
+
+  /// Sets the condition (wakes waiters). Thread-safe.
+  void trigger() noexcept;
+  /// Clears the condition; @return whether it was set.
+  bool reset() noexcept;
+  Entity handle() const noexcept { return handle_; }
+
+private:
+  explicit GuardCondition(Entity handle) : handle_(handle) {}
+  Entity handle_ = 0;
+};
+
+/// A waitset over read conditions and guard conditions; each attachment carries a token
+/// that wait() reports when it is triggered.
+class WaitSet {
+public:
+  static common::Result<WaitSet> create(const Participant& participant);
+  WaitSet(WaitSet&& other) noexcept;
+  WaitSet& operator=(WaitSet&& other) noexcept;
+  WaitSet(const WaitSet&) = delete;
+  WaitSet& operator=(const WaitSet&) = delete;
+  ~WaitSet();
+
+  /// Attaches a condition or entity handle with a token. @return Internal on DDS error.
+  common::Status attach(Entity condition, std::intptr_t token);
+  template <typename M>
+  common::Status attach(const Reader<M>& reader, std::intptr_t token) {
+    return attach(reader.readCondition(), token);
+  }
+  common::Status attach(const GuardCondition& guard, std::intptr_t token) {
+    return attach(guard.handle(), token);
+  }
+  common::Status detach(Entity condition);
+
+  /// Blocks until something attached is triggered or `timeout` passes.
+  /// @return the tokens of the triggered attachments (empty on timeout or error).
+  std::vector<std::intptr_t> wait(std::chrono::nanoseconds timeout);
+
+  Entity handle() const noexcept { return handle_; }
+
+private:
+  explicit WaitSet(Entity handle) : handle_(handle) {}
+  Entity handle_ = 0;
+};
+
+/// 16 random bytes (std::random_device), e.g. a server instance id.
+ClientId randomId();
+
+}  // namespace hppm::dds

@@ -1,0 +1,58 @@
+#pragma once
+/// @file qos.hpp
+/// Topic names and QoS, each defined in exactly one place (this header + qos.cpp). Readers and
+/// writers of hppm::dds take their QoS from here; nobody else sets QoS.
+///
+/// | topic               | type          | dir             | reliability | durability      | history       | notes |
+/// |---------------------|---------------|-----------------|-------------|-----------------|---------------|-------|
+/// | hppm/map_upload     | MapUpload     | client -> server| RELIABLE    | TRANSIENT_LOCAL | KEEP_LAST 1   | key map_id: a late/restarted server still sees the uploads |
+/// | hppm/map_registry   | MapEntry      | server -> all   | RELIABLE    | TRANSIENT_LOCAL | KEEP_LAST 1   | key map_id; liveliness 1 s |
+/// | hppm/map_ack        | MapUploadAck  | server -> client| RELIABLE    | VOLATILE        | KEEP_LAST 8   | key client_id+seq; unregistered after write; liveliness 1 s |
+/// | hppm/plan_request   | PlanRequest   | client -> server| RELIABLE    | VOLATILE        | KEEP_ALL      | key client_id+seq; unregistered after write |
+/// | hppm/plan_reply     | PlanReply     | server -> client| RELIABLE    | VOLATILE        | KEEP_LAST 8   | key client_id+seq; unregistered after write; liveliness 1 s |
+/// | hppm/server_status  | ServerStatus  | server -> all   | RELIABLE    | TRANSIENT_LOCAL | KEEP_LAST 1   | key server_id; liveliness 1 s |
+///
+/// Why: replies are KEEP_LAST, never KEEP_ALL: with a KEEP_ALL reply writer one frozen client
+/// blocked replies to every client (measured, ../shared/notes/cyclonedds.md). Every reply is
+/// its own instance (key client_id+seq), so KEEP_LAST loses nothing; the writer unregisters
+/// each instance right after writing so instance tables on both sides stay bounded.
+/// The server's writers offer AUTOMATIC liveliness with a 1 s lease so a client sees a killed
+/// server within about a second (the matched count alone drops only after 10 s).
+/// Readers request nothing stricter than the writers offer (default reader liveliness).
+
+#include <cstdint>
+#include <string_view>
+
+namespace hppm::dds {
+
+/// The hppm topics.
+enum class TopicKind : std::uint8_t {
+  MapUpload,
+  MapRegistry,
+  MapAck,
+  PlanRequest,
+  PlanReply,
+  ServerStatus,
+};
+
+/// The DDS topic name, e.g. "hppm/plan_reply".
+std::string_view topicName(TopicKind kind) noexcept;
+
+enum class Durability : std::uint8_t { Volatile, TransientLocal };
+
+/// The QoS of one topic, as plain data (the table above). Writers and readers of a topic
+/// use the same values; liveliness applies to writers only.
+struct TopicQos {
+  bool reliable = true;
+  Durability durability = Durability::Volatile;
+  bool keep_all = false;             ///< KEEP_ALL history, else KEEP_LAST(depth)
+  std::int32_t depth = 1;            ///< KEEP_LAST depth
+  std::int64_t liveliness_lease_ms = 0;  ///< AUTOMATIC liveliness lease on writers; 0 = default (infinite)
+  bool unregister_after_write = false;   ///< request/reply topics: one instance per message
+  std::int64_t max_blocking_ms = 1000;   ///< how long a RELIABLE write may block on a full history
+};
+
+/// The QoS for a topic.
+TopicQos topicQos(TopicKind kind) noexcept;
+
+}  // namespace hppm::dds
