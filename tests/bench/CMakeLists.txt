@@ -1,1 +1,45 @@
 # tests/bench
+
+# --- bench_scenarios (BENCH): every scenario family through hppm and, when
+# HPPM_BUILD_OMPL_BENCH is ON and OMPL is found, through OMPL side by side.
+find_package(benchmark REQUIRED)
+add_executable(bench_scenarios
+  bench_scenarios.cpp
+  bench_report.cpp
+  exact_checker.cpp
+  scenario_set.cpp)
+target_link_libraries(bench_scenarios PRIVATE
+  hppm::common benchmark::benchmark nlohmann_json::nlohmann_json Threads::Threads hppm_warnings)
+target_compile_definitions(bench_scenarios PRIVATE
+  HPPM_BENCH_MAPS_DIR="${HPPM_TEST_DATA_DIR}/maps"
+  HPPM_BENCH_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
+if(HPPM_BUILD_OMPL_BENCH)
+  find_package(ompl QUIET)
+  if(ompl_FOUND OR OMPL_FOUND)
+    target_sources(bench_scenarios PRIVATE ompl_runner.cpp)
+    # OMPL's headers are third-party: include them as system headers (no warnings from them).
+    target_include_directories(bench_scenarios SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
+    # OMPL's config lists its own dependencies (boost serialization/filesystem/system, ode)
+    # by .so dev-symlink; libompl.so already records them, and Debian ships the symlinks only
+    # with the -dev packages, so link the absolute paths that exist and let ld resolve the rest.
+    set(_hppm_ompl_libs "")
+    foreach(_lib IN LISTS OMPL_LIBRARIES)
+      if(IS_ABSOLUTE "${_lib}" AND EXISTS "${_lib}")
+        list(APPEND _hppm_ompl_libs "${_lib}")
+      endif()
+    endforeach()
+    target_link_libraries(bench_scenarios PRIVATE ${_hppm_ompl_libs})
+    target_compile_definitions(bench_scenarios PRIVATE HPPM_BENCH_WITH_OMPL=1)
+  else()
+    message(WARNING "HPPM_BUILD_OMPL_BENCH is ON but OMPL was not found (apt-get install "
+                    "libompl-dev): bench_scenarios is built without the OMPL rows")
+  endif()
+endif()
+# Smoke run: proves the program works end to end (one query per family, tiny OMPL budgets).
+# No timing assertion; it fails when the program fails or any returned path is invalid.
+add_test(NAME bench_scenarios_smoke
+  COMMAND bench_scenarios --benchmark_min_time=0.01)
+set_tests_properties(bench_scenarios_smoke PROPERTIES
+  LABELS integration
+  TIMEOUT 300
+  ENVIRONMENT "HPPM_BENCH_QUERIES=1;HPPM_BENCH_BUDGETS=0.01;HPPM_BENCH_ROUNDS=1;HPPM_BENCH_RRTCONNECT_TIMEOUT=0.2;HPPM_BENCH_DEADLINE_MS=5000")

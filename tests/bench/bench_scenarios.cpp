@@ -1,0 +1,516 @@
+/// @file bench_scenarios.cpp
+/// Side-by-side scenario benchmark (issue 4, section 4): every scenario family of
+/// tests/data/maps, every query, through hppm (strategies direct, paper, robust; worker pools
+/// of 2 and 1 threads) and through OMPL (RRTConnect, RRT*, BIT*, PRM*) with exact collision
+/// checking. Every returned path is re-validated with the benchmark's own exact test; path
+/// quality is length / the exact optimum of NAME.optimal.json.
+///
+/// Output: one Google Benchmark row per (family, planner) whose time column is the mean wall
+/// time per query and whose counters carry the real statistics (success, valid, median_ms,
+/// p95_ms, worst_ms, len_ratio, steps), then a Markdown table of all rows. Exit code 1 when any
+/// returned path fails re-validation, 2 when the data cannot be loaded. Knobs: see README.md.
+
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "bench_report.hpp"
+#include "exact_checker.hpp"
+#include "hppm/common/planner.hpp"
+#include "hppm/common/worker_pool.hpp"
+#include "scenario_set.hpp"
+#ifdef HPPM_BENCH_WITH_OMPL
+#include "ompl_runner.hpp"
+#endif
+
+#ifndef HPPM_BENCH_MAPS_DIR
+#error "HPPM_BENCH_MAPS_DIR must be defined by the build"
+#endif
+#ifndef HPPM_BENCH_BUILD_TYPE
+#define HPPM_BENCH_BUILD_TYPE "unknown"
+#endif
+
+namespace hppm::bench {
+namespace {
+
+using common::PlanRequest;
+using common::PlanResult;
+using common::Strategy;
+using Clock = std::chrono::steady_clock;
+
+constexpr std::uint32_t kOmplSeed = 20261213;
+
+BenchConfig g_config;
+std::vector<Family> g_families;
+std::vector<std::shared_ptr<const common::PreparedMap>> g_prepared;
+std::vector<double> g_prepare_ms;
+ResultStore g_store;
+std::atomic<bool> g_invalid_found{false};
+
+double elapsedMs(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double, std::milli>(b - a).count();
+}
+
+std::string hppmLabel(Strategy s, unsigned threads) {
+  return "hppm " + std::string(common::strategyName(s)) + " (" + std::to_string(threads) +
+         " thr)";
+}
+
+/// Re-validates an ok path with the benchmark's own checker; reports violations loudly.
+void checkPath(const Family& f, const std::string& planner, QueryOutcome& q,
+               const common::Polyline& path, common::Vec2 start, common::Vec2 goal) {
+  q.invalid_reason = f.checker->validatePath(path, start, goal);
+  q.valid = q.invalid_reason.empty();
+  q.length = pathLength(path);
+  if (q.solvable && f.optimal[q.query]) q.ratio = q.length / *f.optimal[q.query];
+  if (!q.valid) {
+    g_invalid_found = true;
+    std::cerr << "INVALID PATH: " << f.name << " / " << planner << " / query " << q.query << ": "
+              << q.invalid_reason << "\n";
+  }
+}
+
+void setRowCounters(benchmark::State& state, const RowResult& row) {
+  const RowSummary s = summarize(row);
+  auto frac = [](std::size_t a, std::size_t b) {
+    return b == 0 ? 1.0 : static_cast<double>(a) / static_cast<double>(b);
+  };
+  state.counters["queries"] = static_cast<double>(s.queries);
+  state.counters["success"] = frac(s.solved, s.solvable);
+  state.counters["valid"] = frac(s.valid, s.ok_total);
+  if (s.unsolvable > 0) state.counters["no_path_ok"] = frac(s.no_path_correct, s.unsolvable);
+  state.counters["median_ms"] = s.median_ms;
+  state.counters["p95_ms"] = s.p95_ms;
+  state.counters["worst_ms"] = s.worst_ms;
+  if (s.median_ratio) state.counters["len_ratio"] = *s.median_ratio;
+  if (row.has_steps) state.counters["steps"] = s.median_steps;
+  state.SetLabel(row.planner);
+}
+
+// ---------------------------------------------------------------------------------------------
+// hppm
+
+/// Plans every query of the family `rounds` times (one benchmark iteration per plan() call).
+void benchHppm(benchmark::State& state, std::size_t fi, Strategy strategy, unsigned threads) {
+  const Family& f = g_families[fi];
+  if (!g_prepared[fi]) {
+    state.SkipWithError("PreparedMap::build failed");
+    for (auto _ : state) {
+    }
+    return;
+  }
+  const common::PreparedMap& prepared = *g_prepared[fi];
+  common::WorkerPool pool(threads);
+  const std::size_t n = f.queries.size();
+  common::PlannerOptions options;
+  options.strategy = strategy;
+  options.deadline_ms = g_config.hppm_deadline_ms;
+  const auto deadline = std::chrono::duration_cast<std::chrono::nanoseconds>(
+      std::chrono::duration<double, std::milli>(g_config.hppm_deadline_ms));
+
+  std::vector<std::vector<double>> times(n);
+  std::vector<PlanResult> first(n);
+  std::vector<bool> deterministic(n, true);
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const std::size_t q = i % n;
+    const bool first_round = i < n;
+    ++i;
+    const PlanRequest request{f.queries[q].start, f.queries[q].goal, options};
+    const auto stop = common::StopCondition::after(deadline);
+    const auto t0 = Clock::now();
+    PlanResult r = common::plan(prepared, request, stop, pool);
+    const auto t1 = Clock::now();
+    state.SetIterationTime(std::chrono::duration<double>(t1 - t0).count());
+    times[q].push_back(elapsedMs(t0, t1));
+    if (first_round) {
+      first[q] = std::move(r);
+    } else if (r.status != first[q].status || !(r.path == first[q].path)) {
+      deterministic[q] = false;
+    }
+  }
+
+  RowResult row;
+  row.family = f.name;
+  row.planner = hppmLabel(strategy, threads);
+  row.has_steps = true;
+  row.can_prove_no_path = true;
+  for (std::size_t q = 0; q < n && !times[q].empty(); ++q) {
+    const PlanResult& r = first[q];
+    QueryOutcome o;
+    o.query = q;
+    o.solvable = f.optimal[q].has_value();
+    o.ok = r.status == common::StatusCode::Ok;
+    o.no_path = r.status == common::StatusCode::NoPath;
+    o.time_ms = median(times[q]);
+    o.worst_ms = *std::max_element(times[q].begin(), times[q].end());
+    o.steps = r.steps;
+    o.status = std::string(common::statusName(r.status));
+    o.message = r.message;
+    o.deterministic = deterministic[q];
+    if (o.ok) checkPath(f, row.planner, o, r.path, f.queries[q].start, f.queries[q].goal);
+    row.outcomes.push_back(std::move(o));
+  }
+  setRowCounters(state, row);
+  state.counters["prepare_ms"] = g_prepare_ms[fi];
+  g_store.put(std::move(row));
+}
+
+/// hppm robust (2 threads) median time on the solvable queries of a family: taken from its
+/// row when that ran, else measured here once per query.
+double hppmReferenceMs(std::size_t fi) {
+  const Family& f = g_families[fi];
+  if (auto row = g_store.find(f.name, hppmLabel(Strategy::Robust, 2))) {
+    const RowSummary s = summarize(*row);
+    return s.solvable > 0 ? s.median_solvable_ms : s.median_ms;
+  }
+  if (!g_prepared[fi]) return 0.0;
+  common::WorkerPool pool(2);
+  common::PlannerOptions options;
+  options.deadline_ms = g_config.hppm_deadline_ms;
+  std::vector<double> solvable;
+  std::vector<double> all;
+  for (std::size_t q = 0; q < f.queries.size(); ++q) {
+    const auto t0 = Clock::now();
+    common::plan(*g_prepared[fi], {f.queries[q].start, f.queries[q].goal, options},
+                 common::StopCondition::after(std::chrono::milliseconds(
+                     static_cast<long>(g_config.hppm_deadline_ms))),
+                 pool);
+    const double t = elapsedMs(t0, Clock::now());
+    all.push_back(t);
+    if (f.optimal[q]) solvable.push_back(t);
+  }
+  return solvable.empty() ? median(all) : median(solvable);
+}
+
+// ---------------------------------------------------------------------------------------------
+// OMPL
+#ifdef HPPM_BENCH_WITH_OMPL
+
+QueryOutcome omplOutcome(const Family& f, const std::string& planner, std::size_t q,
+                         const OmplOutcome& r, bool simplified, double time_ms) {
+  QueryOutcome o;
+  o.query = q;
+  o.solvable = f.optimal[q].has_value();
+  o.ok = r.exact;
+  o.time_ms = time_ms;
+  o.worst_ms = time_ms;
+  o.status = r.exact ? "ok" : r.status;
+  if (o.ok) {
+    checkPath(f, planner, o, simplified ? r.simplified : r.path, f.queries[q].start,
+              f.queries[q].goal);
+  }
+  return o;
+}
+
+/// RRTConnect to its first solution (capped), then simplifyMax on that path. Two rows.
+void benchRrtConnect(benchmark::State& state, std::size_t fi) {
+  const Family& f = g_families[fi];
+  const std::size_t n = f.queries.size();
+  RowResult first;
+  first.family = f.name;
+  first.planner = "RRTConnect (first path)";
+  RowResult simple = first;
+  simple.planner = "RRTConnect + simplifyMax";
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const std::size_t q = i++ % n;
+    const OmplOutcome r = solveOmpl(*f.checker, f.queries[q].start, f.queries[q].goal,
+                                    OmplPlanner::RRTConnect, g_config.rrtconnect_timeout_s, true);
+    state.SetIterationTime(r.solve_ms / 1000.0);
+    if (first.outcomes.size() < n) {
+      first.outcomes.push_back(omplOutcome(f, first.planner, q, r, false, r.solve_ms));
+      simple.outcomes.push_back(
+          omplOutcome(f, simple.planner, q, r, true, r.solve_ms + r.simplify_ms));
+    }
+  }
+  setRowCounters(state, first);
+  const RowSummary s = summarize(simple);
+  if (s.median_ratio) state.counters["simplified_len_ratio"] = *s.median_ratio;
+  g_store.put(std::move(first));
+  g_store.put(std::move(simple));
+}
+
+/// RRT*, BIT* or PRM* for a fixed budget per query (budget_s < 0: ten times hppm's median
+/// time on the family). Budgeted solves run `ompl_threads` at a time, PRM* alone (it grows its
+/// roadmap on a second thread of its own).
+void benchOmplBudget(benchmark::State& state, std::size_t fi, OmplPlanner planner,
+                     double budget_s) {
+  const Family& f = g_families[fi];
+  const std::size_t n = f.queries.size();
+  RowResult row;
+  row.family = f.name;
+  double budget = budget_s;
+  if (budget_s < 0.0) {
+    const double ref_ms = hppmReferenceMs(fi);
+    budget = std::max(g_config.ten_x_factor * ref_ms / 1000.0, 1e-4);
+    std::ostringstream label;
+    label.precision(3);
+    label << omplPlannerName(planner) << " 10x hppm (" << budget * 1000.0 << " ms)";
+    row.planner = label.str();
+  } else {
+    std::ostringstream label;
+    label << omplPlannerName(planner) << " " << budget << " s";
+    row.planner = label.str();
+  }
+  std::vector<OmplOutcome> results(n);
+  const unsigned workers =
+      planner == OmplPlanner::PRMstar ? 1u : std::max(1u, g_config.ompl_threads);
+  for (auto _ : state) {
+    std::atomic<std::size_t> next{0};
+    auto work = [&] {
+      for (std::size_t q; (q = next.fetch_add(1)) < n;) {
+        results[q] = solveOmpl(*f.checker, f.queries[q].start, f.queries[q].goal, planner,
+                               budget, false);
+      }
+    };
+    std::vector<std::thread> pool;
+    for (unsigned w = 1; w < workers; ++w) pool.emplace_back(work);
+    work();
+    for (auto& t : pool) t.join();
+    double total_ms = 0.0;
+    for (const auto& r : results) total_ms += r.solve_ms;
+    state.SetIterationTime(total_ms / 1000.0 / static_cast<double>(std::max<std::size_t>(1, n)));
+  }
+  row.outcomes.clear();
+  for (std::size_t q = 0; q < n; ++q) {
+    row.outcomes.push_back(omplOutcome(f, row.planner, q, results[q], false, results[q].solve_ms));
+  }
+  setRowCounters(state, row);
+  state.counters["budget_ms"] = budget * 1000.0;
+  g_store.put(std::move(row));
+}
+#endif  // HPPM_BENCH_WITH_OMPL
+
+// ---------------------------------------------------------------------------------------------
+// Registration, context and the Markdown report
+
+std::string cpuModel() {
+  std::ifstream in("/proc/cpuinfo");
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.rfind("model name", 0) == 0) {
+      const auto colon = line.find(':');
+      if (colon != std::string::npos) return line.substr(colon + 2);
+    }
+  }
+  return "unknown";
+}
+
+std::string compilerName() {
+#if defined(__clang__)
+  return std::string("clang ") + __clang_version__;
+#elif defined(__GNUC__)
+  return std::string("gcc ") + __VERSION__;
+#else
+  return "unknown";
+#endif
+}
+
+std::string configText() {
+  std::ostringstream o;
+  o << "queries/family=" << (g_config.max_queries == 0 ? std::string("all")
+                                                      : std::to_string(g_config.max_queries))
+    << ", hppm rounds=" << g_config.rounds << ", hppm deadline=" << g_config.hppm_deadline_ms
+    << " ms";
+#ifdef HPPM_BENCH_WITH_OMPL
+  if (g_config.run_ompl) {
+    o << ", OMPL budgets=";
+    for (std::size_t i = 0; i < g_config.budgets_s.size(); ++i) {
+      o << (i ? "," : "") << g_config.budgets_s[i];
+    }
+    o << " s + 10x hppm, RRTConnect cap=" << g_config.rrtconnect_timeout_s
+      << " s, OMPL threads=" << g_config.ompl_threads << " (PRM* 1), seed=" << kOmplSeed;
+  }
+#endif
+  return o.str();
+}
+
+void addContext() {
+  benchmark::AddCustomContext("cpu_model", cpuModel());
+  benchmark::AddCustomContext("hw_threads", std::to_string(std::thread::hardware_concurrency()));
+  benchmark::AddCustomContext("compiler", compilerName());
+  benchmark::AddCustomContext("build_type", HPPM_BENCH_BUILD_TYPE);
+#ifdef HPPM_BENCH_WITH_OMPL
+  benchmark::AddCustomContext("ompl", omplVersion());
+#else
+  benchmark::AddCustomContext("ompl", "not built (HPPM_BUILD_OMPL_BENCH=OFF or not found)");
+#endif
+  benchmark::AddCustomContext("scenario_config", configText());
+}
+
+double maxOf(const std::vector<double>& v) {
+  return v.empty() ? 0.0 : *std::max_element(v.begin(), v.end());
+}
+
+void registerAll() {
+  const Strategy strategies[] = {Strategy::Direct, Strategy::Paper, Strategy::Robust};
+  for (std::size_t fi = 0; fi < g_families.size(); ++fi) {
+    const Family& f = g_families[fi];
+    const auto n = static_cast<benchmark::IterationCount>(f.queries.size());
+    for (unsigned threads : {2u, 1u}) {
+      for (Strategy s : strategies) {
+        const std::string name = "scenario/" + f.name + "/hppm_" +
+                                 std::string(common::strategyName(s)) +
+                                 "/threads:" + std::to_string(threads);
+        benchmark::RegisterBenchmark(name.c_str(), benchHppm, fi, s, threads)
+            ->Iterations(n * g_config.rounds)
+            ->UseManualTime()
+            ->Unit(benchmark::kMillisecond)
+            ->ComputeStatistics("max", maxOf);
+      }
+    }
+#ifdef HPPM_BENCH_WITH_OMPL
+    if (!g_config.run_ompl) continue;
+    benchmark::RegisterBenchmark(("scenario/" + f.name + "/ompl_rrtconnect").c_str(),
+                                 benchRrtConnect, fi)
+        ->Iterations(n)
+        ->UseManualTime()
+        ->Unit(benchmark::kMillisecond)
+        ->ComputeStatistics("max", maxOf);
+    const OmplPlanner budgeted[] = {OmplPlanner::RRTstar, OmplPlanner::BITstar,
+                                    OmplPlanner::PRMstar};
+    std::vector<double> budgets = g_config.budgets_s;
+    budgets.push_back(-1.0);  // 10x hppm
+    for (double b : budgets) {
+      for (OmplPlanner p : budgeted) {
+        std::string pname = omplPlannerName(p);
+        std::replace(pname.begin(), pname.end(), '*', 's');
+        std::ostringstream name;
+        name << "scenario/" << f.name << "/ompl_" << pname << "/budget:";
+        if (b < 0.0) {
+          name << "10x_hppm";
+        } else {
+          name << b << "s";
+        }
+        benchmark::RegisterBenchmark(name.str().c_str(), benchOmplBudget, fi, p, b)
+            ->Iterations(1)
+            ->UseManualTime()
+            ->Unit(benchmark::kMillisecond)
+            ->ComputeStatistics("max", maxOf);
+      }
+    }
+#endif
+  }
+}
+
+/// The comparison the issue asks for, per family: hppm (robust, 2 threads) against
+/// RRTConnect's first path and against the length RRT*, BIT* and PRM* reach in 10x its time.
+std::string comparisonReport(const std::vector<RowResult>& rows) {
+  std::ostringstream md;
+  for (const Family& f : g_families) {
+    const auto hppm = g_store.find(f.name, hppmLabel(Strategy::Robust, 2));
+    if (!hppm || f.solvable() == 0) continue;
+    const RowSummary hs = summarize(*hppm);
+    for (const RowResult& r : rows) {
+      if (r.family != f.name) continue;
+      const bool vs_first = r.planner == "RRTConnect (first path)";
+      const bool vs_10x = r.planner.find("10x hppm") != std::string::npos;
+      if (!vs_first && !vs_10x) continue;
+      const RowSummary os = summarize(r);
+      // Per query, over the solvable queries both solved with a valid path.
+      std::size_t both = 0;
+      std::size_t hppm_better = 0;
+      for (std::size_t q = 0; q < r.outcomes.size() && q < hppm->outcomes.size(); ++q) {
+        const QueryOutcome& h = hppm->outcomes[q];
+        const QueryOutcome& o = r.outcomes[q];
+        if (!h.solvable || !(h.ok && h.valid) || !(o.ok && o.valid)) continue;
+        ++both;
+        if (vs_first ? h.time_ms < o.time_ms : h.length < o.length) ++hppm_better;
+      }
+      char buf[512];
+      if (vs_first) {
+        std::snprintf(buf, sizeof buf,
+                      "- %s: hppm robust median %.3f ms vs RRTConnect first path %.3f ms "
+                      "(%.1fx); hppm faster on %zu/%zu queries both solved; RRTConnect solved "
+                      "%zu/%zu\n",
+                      f.name.c_str(), hs.median_solvable_ms, os.median_solvable_ms,
+                      hs.median_solvable_ms > 0 ? os.median_solvable_ms / hs.median_solvable_ms
+                                                : 0.0,
+                      hppm_better, both, os.solved, os.solvable);
+      } else {
+        std::snprintf(buf, sizeof buf,
+                      "- %s: hppm robust median len/opt %s vs %s %s (solved %zu/%zu); hppm "
+                      "shorter on %zu/%zu queries both solved\n",
+                      f.name.c_str(),
+                      hs.median_ratio ? std::to_string(*hs.median_ratio).c_str() : "–",
+                      r.planner.c_str(),
+                      os.median_ratio ? std::to_string(*os.median_ratio).c_str() : "–",
+                      os.solved, os.solvable, hppm_better, both);
+      }
+      md << buf;
+    }
+  }
+  return md.str();
+}
+
+}  // namespace
+}  // namespace hppm::bench
+
+int main(int argc, char** argv) {
+  using namespace hppm::bench;
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  try {
+    g_config = readBenchConfig(HPPM_BENCH_MAPS_DIR);
+    for (const std::string& name : g_config.families) {
+      g_families.push_back(loadFamily(g_config.maps_dir, name, g_config.max_queries));
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "bench_scenarios: " << e.what() << "\n";
+    return 2;
+  }
+  for (const Family& f : g_families) {
+    const auto t0 = Clock::now();
+    auto prepared = hppm::common::PreparedMap::build(f.map);
+    g_prepare_ms.push_back(elapsedMs(t0, Clock::now()));
+    if (prepared) {
+      g_prepared.push_back(prepared.value());
+    } else {
+      std::cerr << "bench_scenarios: " << f.name << ": " << prepared.status().toString() << "\n";
+      g_prepared.push_back(nullptr);
+    }
+  }
+#ifdef HPPM_BENCH_WITH_OMPL
+  initOmpl(kOmplSeed);
+#endif
+  addContext();
+  registerAll();
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+
+  const auto rows = g_store.rows();
+  std::ostringstream header;
+  header << "\n## Scenario benchmark\n\n"
+         << "Machine: " << cpuModel() << ", " << std::thread::hardware_concurrency()
+         << " hardware threads; " << compilerName() << ", " << HPPM_BENCH_BUILD_TYPE
+         << " build.\n"
+         << "Config: " << configText() << ".\n"
+         << "success = solved / solvable queries; valid = paths passing the benchmark's own "
+            "exact re-validation / paths returned; times over all queries of the family "
+            "(OMPL budgeted rows: wall time of solve(), i.e. the budget); len/opt over the "
+            "solved solvable queries.\n\n";
+  std::string report = markdownReport(rows, header.str());
+  const std::string cmp = comparisonReport(rows);
+  if (!cmp.empty()) report += "\nhppm against OMPL:\n\n" + cmp;
+  std::cout << report << std::flush;
+  if (!g_config.markdown_path.empty()) {
+    std::ofstream out(g_config.markdown_path);
+    out << report;
+  }
+  if (g_invalid_found) {
+    std::cerr << "bench_scenarios: at least one returned path failed re-validation\n";
+    return 1;
+  }
+  return 0;
+}
