@@ -1,1 +1,37 @@
-# hppm::server and hppmd (filled in by the service work)
+# hppm::server (hppm_server_core): config, map registry, intake, job scheduler on the
+# worker pool, planner backends, lifecycle. hppmd: main.cpp only (Nav2's <exe>_core pattern).
+add_library(hppm_server_core STATIC
+  src/config.cpp
+  src/daemon.cpp
+  src/dedupe_window.cpp
+  src/job_runner.cpp
+  src/job_scheduler.cpp
+  src/latency_stats.cpp
+  src/map_registry.cpp
+  src/planner_backend.cpp
+  src/rate_limiter.cpp
+  src/request_id.cpp
+  src/server.cpp)
+add_library(hppm::server ALIAS hppm_server_core)
+set_target_properties(hppm_server_core PROPERTIES EXPORT_NAME server OUTPUT_NAME hppm_server_core)
+target_include_directories(hppm_server_core
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_compile_definitions(hppm_server_core PRIVATE HPPM_VERSION="${PROJECT_VERSION}")
+target_link_libraries(hppm_server_core
+  PUBLIC hppm::common Threads::Threads
+  PRIVATE hppm::dds spdlog::spdlog nlohmann_json::nlohmann_json hppm_warnings)
+
+add_executable(hppmd src/main.cpp)
+target_link_libraries(hppmd PRIVATE hppm::server hppm_warnings)
+
+install(TARGETS hppmd RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# Default config, Cyclone profiles and the sample maps: what the container and a packaged
+# install run with (share/hppm/{hppmd.json,cyclonedds-*.xml,maps/}).
+install(FILES ${PROJECT_SOURCE_DIR}/config/hppmd.json
+              ${PROJECT_SOURCE_DIR}/config/cyclonedds-loopback.xml
+              ${PROJECT_SOURCE_DIR}/config/cyclonedds-host.xml
+              ${PROJECT_SOURCE_DIR}/config/cyclonedds-container.xml
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/hppm)
+file(GLOB HPPM_SAMPLE_MAPS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/data/maps/*.map.json)
+install(FILES ${HPPM_SAMPLE_MAPS} DESTINATION ${CMAKE_INSTALL_DATADIR}/hppm/maps)

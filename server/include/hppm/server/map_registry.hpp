@@ -1,0 +1,77 @@
+#pragma once
+/// @file map_registry.hpp
+/// The maps a server holds: for each map id the newest N versions, each prepared once
+/// (PreparedMap) and shared read-only with every request that plans on it. A request keeps
+/// its version alive through its shared_ptr even if a newer upload evicts it meanwhile.
+
+#include <cstddef>
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "hppm/common/map.hpp"
+#include "hppm/common/planner.hpp"
+#include "hppm/common/status.hpp"
+
+namespace hppm::server {
+
+/// One held version of a map.
+struct MapVersion {
+  std::string id;
+  std::uint32_t version = 0;
+  std::shared_ptr<const common::PreparedMap> map;
+};
+
+/// Thread-safe, versioned map store.
+class MapRegistry {
+public:
+  /// Keeps the newest `versions_kept` (>= 1) versions of at most `max_maps` ids; refuses maps
+  /// with more than `max_circles` circles.
+  MapRegistry(std::size_t versions_kept, std::size_t max_maps, std::uint32_t max_circles);
+
+  /// Validates, prepares and stores `map` under `map.name`. `version` 0 assigns the newest
+  /// held + 1 (1 for a new id); an explicit version must be newer than every held one.
+  /// Preparing runs outside the lock: concurrent lookups are not blocked by a big upload.
+  /// @return the stored version, or InvalidMap (validation, empty/long id), RequestTooLarge
+  /// (circles over the limit, or a new id beyond max_maps), MapVersionMismatch (version not
+  /// newer than the held ones).
+  common::Result<MapVersion> add(common::Map map, std::uint32_t version = 0);
+
+  /// Looks a map up. `version` 0 = the newest held.
+  /// @return UnknownMap when the id is not held, MapVersionMismatch when the id is held but
+  /// not in that version (the message lists the held versions).
+  common::Result<MapVersion> find(const std::string& id, std::uint32_t version = 0) const;
+
+  /// The newest version of every id, ordered by id.
+  std::vector<MapVersion> list() const;
+
+  /// Number of distinct ids held.
+  std::size_t size() const;
+
+  std::uint32_t maxCircles() const noexcept { return max_circles_; }
+
+private:
+  const std::size_t versions_kept_;
+  const std::size_t max_maps_;
+  const std::uint32_t max_circles_;
+  mutable std::mutex mutex_;
+  // id -> version -> map (std::map keeps versions ordered: rbegin() is the newest).
+  std::map<std::string, std::map<std::uint32_t, std::shared_ptr<const common::PreparedMap>>>
+      maps_;
+};
+
+/// Result of preloading one file.
+struct PreloadOutcome {
+  std::string file;
+  common::Status status;  ///< Ok, or why the file was skipped
+  MapVersion map;         ///< set when Ok
+};
+
+/// Loads every `*.map.json` file of `dir` (sorted by file name) into `registry`; a bad file
+/// is reported and skipped, never fatal. @return one outcome per file.
+std::vector<PreloadOutcome> preloadMaps(MapRegistry& registry, const std::string& dir);
+
+}  // namespace hppm::server

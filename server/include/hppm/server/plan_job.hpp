@@ -1,0 +1,29 @@
+#pragma once
+/// @file plan_job.hpp
+/// One accepted plan request as the workers see it: validated, its map resolved, its options
+/// completed with the server defaults and its deadline fixed.
+
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "hppm/common/planner.hpp"
+#include "hppm/server/request_id.hpp"
+
+namespace hppm::server {
+
+struct PlanJob {
+  using Clock = std::chrono::steady_clock;
+
+  RequestId id;
+  std::string map_id;
+  std::uint32_t map_version = 0;  ///< the version planned on (0 for fault-injected jobs)
+  /// The prepared map; null only for jobs a backend serves without a map (fault injection).
+  std::shared_ptr<const common::PreparedMap> map;
+  common::PlanRequest request;    ///< options completed: deadline_ms > 0, capped
+  Clock::time_point received{};   ///< when the sample was taken (latency, deadline base)
+  Clock::time_point deadline{};   ///< received + request.options.deadline_ms
+};
+
+}  // namespace hppm::server

@@ -1,0 +1,137 @@
+#include "hppm/server/planner_backend.hpp"
+
+#include <charconv>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <thread>
+
+#include "hppm/common/planner.hpp"
+
+namespace hppm::server {
+
+using common::PlanResult;
+using common::StatusCode;
+
+bool PlannerBackend::servesWithoutMap(std::string_view) const noexcept { return false; }
+
+PlanResult CorePlannerBackend::plan(const PlanJob& job, const common::StopCondition& stop,
+                                    common::TaskExecutor& executor) {
+  if (!job.map) {
+    PlanResult r;
+    r.status = StatusCode::Internal;
+    r.message = "job has no prepared map";
+    return r;
+  }
+  return common::plan(*job.map, job.request, stop, executor);
+}
+
+bool parseStatusCode(std::string_view text, common::StatusCode& out) noexcept {
+  unsigned value = 0;
+  const auto* end = text.data() + text.size();
+  const auto [ptr, ec] = std::from_chars(text.data(), end, value);
+  const bool numeric = !text.empty() && ec == std::errc() && ptr == end;
+  for (auto code : common::kAllStatusCodes) {
+    if ((numeric && static_cast<unsigned>(code) == value) ||
+        (!numeric && common::statusName(code) == text)) {
+      out = code;
+      return true;
+    }
+  }
+  return false;
+}
+
+FaultInjectingBackend::FaultInjectingBackend(std::unique_ptr<PlannerBackend> real)
+    : real_(std::move(real)) {}
+
+bool FaultInjectingBackend::servesWithoutMap(std::string_view map_id) const noexcept {
+  return map_id.substr(0, kPrefix.size()) == kPrefix;
+}
+
+namespace {
+
+PlanResult straightOk(const PlanJob& job, std::string message) {
+  PlanResult r;
+  r.status = StatusCode::Ok;
+  r.path = {job.request.start, job.request.goal};
+  r.length = common::distance(job.request.start, job.request.goal);
+  r.strategy = job.request.options.strategy;
+  r.message = std::move(message);
+  common::SubmapStats s;
+  s.start = job.request.start;
+  s.goal = job.request.goal;
+  s.length = r.length;
+  r.submaps.push_back(s);
+  return r;
+}
+
+}  // namespace
+
+PlanResult FaultInjectingBackend::plan(const PlanJob& job, const common::StopCondition& stop,
+                                       common::TaskExecutor& executor) {
+  if (!servesWithoutMap(job.map_id)) {
+    if (!real_) throw std::logic_error("fault backend without a real backend");
+    return real_->plan(job, stop, executor);
+  }
+  const std::string_view fault = std::string_view(job.map_id).substr(kPrefix.size());
+  const auto started = std::chrono::steady_clock::now();
+  PlanResult r;
+  if (fault == "throw") throw std::runtime_error("injected exception");
+  if (fault == "throw-other") throw 42;
+  if (fault == "bad-path") {
+    r = straightOk(job, "");
+    r.path.insert(r.path.begin() + 1, common::Vec2{std::numeric_limits<double>::quiet_NaN(), 0});
+    return r;
+  }
+  if (fault == "huge-path") {
+    r = straightOk(job, "");
+    constexpr std::size_t kPoints = 1000001;  // one more than the IDL bound allows
+    common::Polyline path(kPoints);
+    for (std::size_t i = 0; i < kPoints; ++i) {
+      const double t = static_cast<double>(i) / static_cast<double>(kPoints - 1);
+      path[i] = job.request.start + t * (job.request.goal - job.request.start);
+    }
+    path.front() = job.request.start;
+    path.back() = job.request.goal;
+    r.path = std::move(path);
+    r.length = common::polylineLength(r.path);
+    return r;
+  }
+  constexpr std::string_view kSleep = "sleep-";
+  if (fault.substr(0, kSleep.size()) == kSleep) {
+    unsigned ms = 0;
+    const auto digits = fault.substr(kSleep.size());
+    const auto [ptr, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), ms);
+    if (digits.empty() || ec != std::errc() || ptr != digits.data() + digits.size()) {
+      r.status = StatusCode::InvalidRequest;
+      r.message = "unknown fault \"" + job.map_id + "\"";
+      return r;
+    }
+    const auto until = started + std::chrono::milliseconds(ms);
+    while (std::chrono::steady_clock::now() < until) {
+      if (const auto c = stop.check(); c != StatusCode::Ok) {
+        r.status = c;
+        r.message = std::string("injected sleep stopped: ") + std::string(common::statusName(c));
+        return r;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+    r = straightOk(job, "");
+    r.time_ms = static_cast<double>(ms);
+    return r;
+  }
+  StatusCode code{};
+  if (!parseStatusCode(fault, code)) {
+    r.status = StatusCode::InvalidRequest;
+    r.message = "unknown fault \"" + job.map_id + "\"";
+    return r;
+  }
+  if (code == StatusCode::Ok) return straightOk(job, "");
+  r.status = code;
+  r.message = "injected fault: " + std::string(common::statusName(code));
+  return r;
+}
+
+}  // namespace hppm::server

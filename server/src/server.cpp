@@ -1,0 +1,473 @@
+#include "hppm/server/server.hpp"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <mutex>
+#include <string>
+
+#include <spdlog/spdlog.h>
+
+#include "hppm/common/planner.hpp"
+#include "hppm/common/worker_pool.hpp"
+#include "hppm/dds/entities.hpp"
+#include "hppm/server/dedupe_window.hpp"
+#include "hppm/server/job_scheduler.hpp"
+#include "hppm/server/latency_stats.hpp"
+#include "hppm/server/map_registry.hpp"
+#include "hppm/server/planner_backend.hpp"
+#include "hppm/server/rate_limiter.hpp"
+
+#ifndef HPPM_VERSION
+#define HPPM_VERSION "0.0.0"
+#endif
+
+namespace hppm::server {
+
+using common::PlanResult;
+using common::Status;
+using common::StatusCode;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+// WaitSet tokens.
+constexpr std::intptr_t kTokenRequests = 1;
+constexpr std::intptr_t kTokenUploads = 2;
+constexpr std::intptr_t kTokenStop = 3;
+// Samples taken per reader and loop turn: keeps one busy topic from starving the other.
+constexpr std::size_t kTakeBatch = 64;
+// Poll period while waiting for in-flight jobs during shutdown.
+constexpr auto kShutdownPoll = std::chrono::milliseconds(10);
+// Error lines: at most 20 per second sustained, bursts of 50.
+constexpr double kErrorLogRate = 20.0;
+constexpr double kErrorLogBurst = 50.0;
+
+double msSince(Clock::time_point t0, Clock::time_point t1 = Clock::now()) {
+  return std::chrono::duration<double, std::milli>(t1 - t0).count();
+}
+
+std::string defaultServerId() {
+  char host[256] = {};
+  if (gethostname(host, sizeof host - 1) != 0) host[0] = '\0';
+  std::string id = "hppmd-" + std::string(host) + "-" + std::to_string(getpid());
+  if (id.size() > 128) id.resize(128);
+  return id;
+}
+
+dds::Limits wireLimits(const RequestLimits& l) {
+  dds::Limits w;
+  w.max_circles = l.max_circles;
+  w.max_path_points = l.max_path_points;
+  w.max_map_id_length = l.max_string_length;
+  return w;
+}
+
+}  // namespace
+
+struct Server::Impl {
+  ServerConfig config;
+  std::shared_ptr<spdlog::logger> log;
+  RateLimitedLog errors;
+  std::string server_id;
+  Clock::time_point started = Clock::now();
+
+  // Declaration order is destruction order reversed: the scheduler (which waits for every
+  // job) goes first, then the pool, then the writers the jobs reply through, then DDS.
+  dds::Participant participant;
+  dds::Reader<dds::PlanRequestMsg> requests;
+  dds::Reader<dds::MapUploadMsg> uploads;
+  dds::Writer<dds::PlanReplyMsg> replies;
+  dds::Writer<dds::MapUploadAckMsg> acks;
+  dds::Writer<dds::MapEntryMsg> entries;
+  dds::Writer<dds::ServerStatusMsg> status;
+  dds::GuardCondition stop_guard;
+  dds::WaitSet waitset;
+
+  MapRegistry registry;
+  DedupeWindow plan_dedupe;
+  DedupeWindow upload_dedupe;
+  LatencyStats latency;
+  std::unique_ptr<PlannerBackend> backend;
+  std::unique_ptr<common::WorkerPool> pool;
+  std::unique_ptr<JobScheduler> scheduler;
+
+  std::atomic<int> stop_requests{0};
+  std::atomic<std::uint64_t> served{0}, failed{0}, rejected{0}, dropped{0}, duplicates{0},
+      busy{0};
+  std::atomic<bool> shutting_down{false};
+
+  Impl(const ServerConfig& c, std::shared_ptr<spdlog::logger> l, dds::Participant p,
+       dds::Reader<dds::PlanRequestMsg> rq, dds::Reader<dds::MapUploadMsg> up,
+       dds::Writer<dds::PlanReplyMsg> rp, dds::Writer<dds::MapUploadAckMsg> ak,
+       dds::Writer<dds::MapEntryMsg> en, dds::Writer<dds::ServerStatusMsg> st,
+       dds::GuardCondition g, dds::WaitSet ws)
+      : config(c),
+        log(std::move(l)),
+        errors(log, kErrorLogRate, kErrorLogBurst),
+        server_id(c.server_id.empty() ? defaultServerId() : c.server_id),
+        participant(std::move(p)),
+        requests(std::move(rq)),
+        uploads(std::move(up)),
+        replies(std::move(rp)),
+        acks(std::move(ak)),
+        entries(std::move(en)),
+        status(std::move(st)),
+        stop_guard(std::move(g)),
+        waitset(std::move(ws)),
+        registry(c.map_versions_kept, c.max_maps, c.limits.max_circles),
+        plan_dedupe(c.dedupe_window, c.max_clients_tracked),
+        upload_dedupe(c.dedupe_window, c.max_clients_tracked) {}
+
+  // --- replies -------------------------------------------------------------------------
+
+  void sendReply(const dds::PlanRequestMsg& req, PlanResult&& result, double total_ms,
+                 std::uint32_t map_version) {
+    dds::PlanReplyMsg reply;
+    reply.client_id = req.client_id;
+    reply.seq = req.seq;
+    reply.map_id = req.map_id;
+    reply.map_version = map_version;
+    reply.total_time_ms = total_ms;
+    reply.result = std::move(result);
+    writeReply(reply);
+  }
+
+  void writeReply(const dds::PlanReplyMsg& reply) {
+    const auto st = replies.write(reply);
+    if (!st) {
+      const RequestId id{reply.client_id, reply.seq};
+      errors.error("req " + id.toString() + ": reply write failed: " + st.toString());
+    }
+  }
+
+  /// A request refused at intake (never queued).
+  void reject(const dds::PlanRequestMsg& req, const Status& why, Clock::time_point received) {
+    ++rejected;
+    if (why.code() == StatusCode::Busy) ++busy;
+    const RequestId id{req.client_id, req.seq};
+    log->info("req {} map '{}': rejected {}", id.toString(), req.map_id, why.toString());
+    PlanResult r;
+    r.status = why.code();
+    r.message = why.message();
+    r.strategy = req.request.options.strategy;
+    sendReply(req, std::move(r), msSince(received), 0);
+  }
+
+  /// Called on a worker thread with an accepted job's checked result.
+  void jobDone(const PlanJob& job, PlanResult&& result, const dds::PlanRequestMsg& req) {
+    const double total_ms = msSince(job.received);
+    latency.add(total_ms);
+    if (result.status == StatusCode::Ok) {
+      ++served;
+      log->info("req {} map '{}' v{}: ok, {} points, length {:.6g}, {} steps, {:.2f} ms "
+                "planning, {:.2f} ms total",
+                job.id.toString(), job.map_id, job.map_version, result.path.size(),
+                result.length, result.steps, result.time_ms, total_ms);
+    } else {
+      ++failed;
+      log->info("req {} map '{}' v{}: {} ({}), {:.2f} ms total", job.id.toString(), job.map_id,
+                job.map_version, common::statusName(result.status), result.message, total_ms);
+    }
+    sendReply(req, std::move(result), total_ms, job.map_version);
+  }
+
+  // --- intake ----------------------------------------------------------------------------
+
+  void takeRequests() {
+    for (auto& in : requests.take(kTakeBatch)) {
+      const auto received = Clock::now();
+      const RequestId id{in.msg.client_id, in.msg.seq};
+      if (!plan_dedupe.firstTime(id)) {
+        ++duplicates;
+        log->debug("req {}: duplicate ignored (already answered or in progress)",
+                   id.toString());
+        continue;
+      }
+      if (!in.status) {
+        ++dropped;
+        errors.warn("req " + id.toString() + ": malformed sample dropped: " +
+                    in.status.toString());
+        reject(in.msg, in.status, received);
+        continue;
+      }
+      intakeOne(in.msg, received);
+    }
+  }
+
+  void intakeOne(const dds::PlanRequestMsg& req, Clock::time_point received) {
+    const RequestId id{req.client_id, req.seq};
+    if (shutting_down.load()) {
+      reject(req, {StatusCode::ShuttingDown, "server is shutting down"}, received);
+      return;
+    }
+    PlanJob job;
+    job.id = id;
+    job.map_id = req.map_id;
+    job.request = req.request;
+    job.received = received;
+    if (!backend->servesWithoutMap(req.map_id)) {
+      auto found = registry.find(req.map_id, req.map_version);
+      if (!found) {
+        reject(req, found.status(), received);
+        return;
+      }
+      job.map = found.value().map;
+      job.map_version = found.value().version;
+    }
+    // Server defaults for the fields the request leaves 0; the deadline is capped.
+    auto& o = job.request.options;
+    const auto& d = config.planner;
+    if (o.deadline_ms <= 0.0) o.deadline_ms = d.deadline_ms;
+    o.deadline_ms = std::min(o.deadline_ms, config.limits.max_deadline_ms);
+    if (o.max_steps == 0) o.max_steps = d.max_steps;
+    if (o.obstacle_repulsion == 0.0) o.obstacle_repulsion = d.obstacle_repulsion;
+    if (o.wall_repulsion == 0.0) o.wall_repulsion = d.wall_repulsion;
+    if (o.initial_step == 0.0) o.initial_step = d.initial_step;
+    if (job.map) {
+      if (auto st = common::validateRequest(*job.map, job.request); !st) {
+        reject(req, st, received);
+        return;
+      }
+    }
+    job.deadline = received + std::chrono::duration_cast<Clock::duration>(
+                                  std::chrono::duration<double, std::milli>(o.deadline_ms));
+    log->debug("req {} map '{}' v{}: accepted, deadline {:.0f} ms, queue {}/{}", id.toString(),
+               job.map_id, job.map_version, o.deadline_ms, scheduler->queued(),
+               scheduler->capacity());
+    switch (scheduler->submit(std::move(job))) {
+      case JobScheduler::Admission::Accepted:
+        break;
+      case JobScheduler::Admission::Busy:
+        reject(req,
+               {StatusCode::Busy, "request queue full (" +
+                                      std::to_string(scheduler->capacity()) + " waiting)"},
+               received);
+        break;
+      case JobScheduler::Admission::ShuttingDown:
+        reject(req, {StatusCode::ShuttingDown, "server is shutting down"}, received);
+        break;
+    }
+  }
+
+  void takeUploads() {
+    for (auto& in : uploads.take(8)) {
+      const RequestId id{in.msg.client_id, in.msg.seq};
+      if (!upload_dedupe.firstTime(id)) {
+        ++duplicates;
+        continue;
+      }
+      dds::MapUploadAckMsg ack;
+      ack.client_id = in.msg.client_id;
+      ack.seq = in.msg.seq;
+      ack.map_id = in.msg.map.name;
+      if (!in.status) {
+        ++dropped;
+        ack.status = in.status;
+        errors.warn("upload " + id.toString() + " map '" + ack.map_id +
+                    "': rejected on receipt: " + in.status.toString());
+      } else {
+        const auto t0 = Clock::now();
+        const std::size_t circles = in.msg.map.circles.size();
+        auto added = registry.add(std::move(in.msg.map), in.msg.version);
+        if (added) {
+          ack.version = added.value().version;
+          log->info("upload {} map '{}': stored as version {} ({} circles, prepared in "
+                    "{:.1f} ms)",
+                    id.toString(), ack.map_id, ack.version, circles, msSince(t0));
+          publishEntry(added.value());
+        } else {
+          ack.status = added.status();
+          log->info("upload {} map '{}': rejected {}", id.toString(), ack.map_id,
+                    ack.status.toString());
+        }
+      }
+      if (auto st = acks.write(ack); !st) {
+        errors.error("upload " + id.toString() + ": ack write failed: " + st.toString());
+      }
+    }
+  }
+
+  void publishEntry(const MapVersion& v) {
+    dds::MapEntryMsg e;
+    e.version = v.version;
+    e.map = v.map->map();
+    e.map.name = v.id;
+    if (auto st = entries.write(e); !st) {
+      errors.error("map '" + v.id + "': registry entry write failed: " + st.toString());
+    }
+  }
+
+  void publishStatus() {
+    dds::ServerStatusMsg s;
+    s.server_id = server_id;
+    s.version = HPPM_VERSION;
+    s.uptime_s = msSince(started) / 1000.0;
+    s.maps_held = static_cast<std::uint32_t>(registry.size());
+    s.workers = config.workers;
+    s.queue_depth = static_cast<std::uint32_t>(scheduler->queued());
+    s.queue_capacity = static_cast<std::uint32_t>(scheduler->capacity());
+    s.requests_served = served.load();
+    s.requests_failed = failed.load();
+    s.requests_rejected = rejected.load();
+    s.samples_dropped = dropped.load();
+    const auto p = latency.percentiles();
+    s.latency_p50_ms = p.p50_ms;
+    s.latency_p90_ms = p.p90_ms;
+    s.latency_p99_ms = p.p99_ms;
+    s.shutting_down = shutting_down.load();
+    if (auto st = status.write(s); !st) {
+      errors.error("server status write failed: " + st.toString());
+    }
+  }
+};
+
+Server::Server(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+
+Server::~Server() = default;
+
+common::Result<std::unique_ptr<Server>> Server::create(const ServerConfig& config,
+                                                       std::shared_ptr<spdlog::logger> logger) {
+  auto participant = dds::Participant::create(config.domain_id);
+  if (!participant) return participant.status();
+  dds::ReaderOptions ropts;
+  ropts.limits = wireLimits(config.limits);
+  auto requests = dds::Reader<dds::PlanRequestMsg>::create(participant.value(), ropts);
+  if (!requests) return requests.status();
+  auto uploads = dds::Reader<dds::MapUploadMsg>::create(participant.value(), ropts);
+  if (!uploads) return uploads.status();
+  auto replies = dds::Writer<dds::PlanReplyMsg>::create(participant.value());
+  if (!replies) return replies.status();
+  auto acks = dds::Writer<dds::MapUploadAckMsg>::create(participant.value());
+  if (!acks) return acks.status();
+  auto entries = dds::Writer<dds::MapEntryMsg>::create(participant.value());
+  if (!entries) return entries.status();
+  auto status = dds::Writer<dds::ServerStatusMsg>::create(participant.value());
+  if (!status) return status.status();
+  auto guard = dds::GuardCondition::create(participant.value());
+  if (!guard) return guard.status();
+  auto ws = dds::WaitSet::create(participant.value());
+  if (!ws) return ws.status();
+  for (auto [entity, token] : {std::pair{requests.value().readCondition(), kTokenRequests},
+                               std::pair{uploads.value().readCondition(), kTokenUploads},
+                               std::pair{guard.value().handle(), kTokenStop}}) {
+    if (auto st = ws.value().attach(entity, token); !st) return st;
+  }
+
+  auto impl = std::make_unique<Impl>(
+      config, std::move(logger), std::move(participant).value(), std::move(requests).value(),
+      std::move(uploads).value(), std::move(replies).value(), std::move(acks).value(),
+      std::move(entries).value(), std::move(status).value(), std::move(guard).value(),
+      std::move(ws).value());
+  Impl& s = *impl;
+
+  std::unique_ptr<PlannerBackend> backend = std::make_unique<CorePlannerBackend>();
+  if (config.fault_injection) {
+    backend = std::make_unique<FaultInjectingBackend>(std::move(backend));
+    s.log->warn("fault injection is ON: map ids \"fault-<code>\" return that status");
+  }
+  s.backend = std::move(backend);
+  s.pool = std::make_unique<common::WorkerPool>(config.workers);
+  common::WorkerPool* pool = s.pool.get();
+  // The reply's key fields and map id come from the job itself.
+  s.scheduler = std::make_unique<JobScheduler>(
+      [pool](std::function<void()> task) { pool->post(std::move(task)); }, *pool,
+      config.queue_capacity, *s.backend, config.limits.max_path_points,
+      [&s](const PlanJob& job, PlanResult&& result) {
+        dds::PlanRequestMsg req;
+        req.client_id = job.id.client;
+        req.seq = job.id.seq;
+        req.map_id = job.map_id;
+        req.request = job.request;
+        s.jobDone(job, std::move(result), req);
+      },
+      &s.errors);
+
+  if (!config.map_dir.empty()) {
+    for (const auto& o : preloadMaps(s.registry, config.map_dir)) {
+      if (o.status) {
+        s.log->info("preloaded map '{}' v{} ({} circles) from {}", o.map.id, o.map.version,
+                    o.map.map->map().circles.size(), o.file);
+        s.publishEntry(o.map);
+      } else {
+        s.log->error("map file {} skipped: {}", o.file, o.status.toString());
+      }
+    }
+  }
+  return std::unique_ptr<Server>(new Server(std::move(impl)));
+}
+
+common::Status Server::run() {
+  Impl& s = *impl_;
+  const auto period = std::chrono::milliseconds(s.config.status_period_ms);
+  s.publishStatus();
+  s.log->info("hppmd ready: server id '{}', domain {}, {} maps, {} workers, queue capacity {}",
+              s.server_id, s.config.domain_id, s.registry.size(), s.config.workers,
+              s.config.queue_capacity);
+  // Readiness marker on stdout for supervisors and the system-test fixture.
+  std::printf("hppmd ready\n");
+  std::fflush(stdout);
+
+  auto next_status = Clock::now() + period;
+  bool stopping = false;
+  bool cancelled = false;
+  Clock::time_point grace_end{};
+  while (true) {
+    auto now = Clock::now();
+    const int stops = s.stop_requests.load();
+    if (stops > 0 && !stopping) {
+      stopping = true;
+      s.shutting_down = true;
+      s.scheduler->stopAccepting();
+      grace_end = now + std::chrono::milliseconds(s.config.shutdown_grace_ms);
+      s.log->info("shutdown requested: {} accepted requests outstanding, grace {} ms",
+                  s.scheduler->outstanding(), s.config.shutdown_grace_ms);
+      s.publishStatus();
+    }
+    if (stopping) {
+      if (s.scheduler->outstanding() == 0) break;
+      if (!cancelled && (now >= grace_end || stops > 1)) {
+        cancelled = true;
+        s.log->warn("shutdown: cancelling {} outstanding requests", s.scheduler->outstanding());
+        s.scheduler->cancelAll();
+      }
+    }
+    if (now >= next_status) {
+      s.publishStatus();
+      next_status = now + period;
+    }
+    auto wake = next_status;
+    if (stopping) wake = std::min(wake, now + kShutdownPoll);
+    s.waitset.wait(std::max(Clock::duration::zero(), wake - Clock::now()));
+    s.stop_guard.reset();
+    try {
+      s.takeRequests();
+      s.takeUploads();
+    } catch (const std::exception& e) {
+      // Only allocation failure can get here; keep serving.
+      s.errors.error(std::string("intake: ") + e.what());
+    }
+  }
+  // Answer what arrived meanwhile (shutting_down), then the final status.
+  s.takeRequests();
+  s.publishStatus();
+  s.log->info("shutdown complete: served {}, failed {}, rejected {}, dropped {}",
+              s.served.load(), s.failed.load(), s.rejected.load(), s.dropped.load());
+  return Status::ok();
+}
+
+void Server::requestStop() noexcept {
+  impl_->stop_requests.fetch_add(1);
+  impl_->stop_guard.trigger();
+}
+
+ServerCounters Server::counters() const {
+  const Impl& s = *impl_;
+  return {s.served.load(), s.failed.load(), s.rejected.load(),
+          s.dropped.load(), s.duplicates.load(), s.busy.load()};
+}
+
+}  // namespace hppm::server
