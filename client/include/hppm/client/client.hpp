@@ -1,0 +1,168 @@
+#pragma once
+/// @file client.hpp
+/// hppm::client::Client: the C++ client of the hppm planning service (hppmd) over DDS.
+/// Public types are plain hppm values (hppm::common); DDS stays behind the pimpl.
+///
+///   auto client = hppm::client::Client::create({.domain_id = 7});
+///   if (!client) ... client.status() ...
+///   Client& c = client.value();
+///   if (Status s = c.connect(std::chrono::seconds(5)); !s) ...
+///   auto version = c.uploadMap(map);                       // Result<uint32_t>
+///   PlanResult r = c.plan({map.name, 0, {0.0, 0.0}, {1.0, 1.0}, {}});
+///
+/// Thread-safety: every member function may be called from any number of threads at once.
+/// One internal receive thread takes replies and completes the waiting calls by sequence
+/// number; each client receives only its own replies (content filter on its client id).
+///
+/// Server liveness: the server's writers have a 1 s liveliness lease, so the client notices
+/// a killed server within about a second, and a restarted server (new writer) at once.
+///
+/// Status codes returned by the client itself (besides whatever the server answers):
+///  - Timeout:      no reply within the call's timeout, or no server became available in it
+///                  (the message says which);
+///  - ShuttingDown: the server was lost (liveliness expired, or it restarted) after the
+///                  request was sent and before it replied; retrying may succeed once
+///                  connected() is true again. Also what a cleanly stopping server replies;
+///  - Cancelled:    the Client was destroyed while the call waited;
+///  - UnknownMap:   getMap() of an id the server does not hold;
+///  - InvalidRequest / RequestTooLarge: the request does not fit the wire types;
+///  - Internal:     a DDS error, or a malformed reply (message says which field).
+/// Requests sent while no server is available wait (within their timeout) and are sent as
+/// soon as a server appears: reconnection is automatic.
+
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <future>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "hppm/common/geometry.hpp"
+#include "hppm/common/map.hpp"
+#include "hppm/common/plan_result.hpp"
+#include "hppm/common/planner_options.hpp"
+#include "hppm/common/status.hpp"
+
+namespace hppm::client {
+
+/// Construction options.
+struct ClientOptions {
+  /// DDS domain id of the server. The DDS configuration comes from CYCLONEDDS_URI.
+  std::uint32_t domain_id = 0;
+  /// Timeout used by the calls that do not take one (plan/planAsync without a timeout,
+  /// uploadMap, listMaps, getMap, serverStatus).
+  std::chrono::milliseconds default_timeout{30000};
+  /// Largest path accepted in a reply (points); a bigger reply completes as Internal.
+  std::size_t max_path_points = 1000000;
+};
+
+/// One planning query: plan on map `map_id` (version `map_version`, 0 = newest) from
+/// `start` to `goal` (map frame) with `options`.
+struct PlanQuery {
+  std::string map_id;
+  std::uint32_t map_version = 0;
+  common::Vec2 start;
+  common::Vec2 goal;
+  common::PlannerOptions options;
+};
+
+/// A map the server holds (from its registry).
+struct MapInfo {
+  std::string id;
+  std::uint32_t version = 0;
+  common::Bounds bounds;
+  double robot_radius = 0.0;
+  std::size_t circles = 0;
+};
+
+/// The server's last published status.
+struct ServerInfo {
+  std::string server_id;
+  std::string version;
+  double uptime_s = 0.0;
+  std::uint32_t maps_held = 0;
+  std::uint32_t workers = 0;
+  std::uint32_t queue_depth = 0;
+  std::uint32_t queue_capacity = 0;
+  std::uint64_t requests_served = 0;
+  std::uint64_t requests_failed = 0;
+  std::uint64_t requests_rejected = 0;
+  std::uint64_t samples_dropped = 0;
+  double latency_p50_ms = 0.0;
+  double latency_p90_ms = 0.0;
+  double latency_p99_ms = 0.0;
+  bool shutting_down = false;
+};
+
+/// Client of hppmd. Move-only; destroying it completes every waiting call with Cancelled.
+class Client {
+public:
+  /// Creates the DDS entities and starts the receive thread (does not wait for a server).
+  /// @return the client, or Internal naming the DDS error.
+  static common::Result<Client> create(ClientOptions options);
+
+  Client(Client&&) noexcept;
+  Client& operator=(Client&&) noexcept;
+  Client(const Client&) = delete;
+  Client& operator=(const Client&) = delete;
+  ~Client();
+
+  /// Waits until a server is available: its status seen, alive (liveliness), the request
+  /// writer and reply reader matched. @return Ok, or Timeout.
+  common::Status connect(std::chrono::milliseconds timeout);
+  /// Whether a server is available right now (non-blocking).
+  bool connected() const;
+  /// How many times a server became available (1 after the first connect; +1 per server
+  /// restart seen). Lets callers notice a restart.
+  std::uint64_t serverGeneration() const;
+
+  /// Uploads (or replaces) a map; map.name is its id. Blocks until the server's ack.
+  /// @return the version the server now holds, or the server's rejection (InvalidMap,
+  /// RequestTooLarge, ...), or Timeout.
+  common::Result<std::uint32_t> uploadMap(const common::Map& map);
+  common::Result<std::uint32_t> uploadMap(const common::Map& map,
+                                          std::chrono::milliseconds timeout);
+
+  /// The maps the server holds (waits until the registry has as many maps as the server's
+  /// status reports, or the timeout). Sorted by id. @return the list, or Timeout when no
+  /// server is available.
+  common::Result<std::vector<MapInfo>> listMaps();
+  common::Result<std::vector<MapInfo>> listMaps(std::chrono::milliseconds timeout);
+
+  /// One map the server holds, with its circles. @return the map, UnknownMap, or Timeout.
+  common::Result<common::Map> getMap(const std::string& map_id);
+  common::Result<common::Map> getMap(const std::string& map_id,
+                                     std::chrono::milliseconds timeout);
+
+  /// Plans through the server and blocks for the reply (at most `timeout`). Never throws.
+  /// result.time_ms is the planner's time inside the server.
+  common::PlanResult plan(const PlanQuery& query);
+  common::PlanResult plan(const PlanQuery& query, std::chrono::milliseconds timeout);
+
+  /// Like plan() but returns at once; the future becomes ready with the same result.
+  std::future<common::PlanResult> planAsync(const PlanQuery& query);
+  std::future<common::PlanResult> planAsync(const PlanQuery& query,
+                                            std::chrono::milliseconds timeout);
+
+  /// Callback variant: `done` runs exactly once, on the client's receive thread (or on the
+  /// calling thread when the request cannot be sent at all). It must not block for long;
+  /// exceptions it throws are caught and dropped.
+  void planAsync(const PlanQuery& query, std::chrono::milliseconds timeout,
+                 std::function<void(common::PlanResult)> done);
+
+  /// The latest status of the connected server (waits up to the timeout for one).
+  /// @return the status, or Timeout.
+  common::Result<ServerInfo> serverStatus();
+  common::Result<ServerInfo> serverStatus(std::chrono::milliseconds timeout);
+
+  /// The client's 16-byte id (hex), as the server logs it.
+  std::string clientId() const;
+
+private:
+  struct Impl;
+  explicit Client(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace hppm::client
