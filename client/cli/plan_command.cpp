@@ -1,0 +1,162 @@
+// `hppm plan`: argument parsing, input loading and dispatch (local or through hppmd).
+#include <iostream>
+#include <thread>
+
+#include "args.hpp"
+#include "command.hpp"
+#include "exit_codes.hpp"
+#include "hppm/common/map_io.hpp"
+#include "plan_support.hpp"
+
+namespace hppm::cli {
+namespace {
+
+using namespace hppm::common;
+
+void printPlanHelp(std::ostream& out) {
+  out << "Usage:\n"
+         "  hppm plan --local --map FILE --start X,Y --goal X,Y [options]\n"
+         "  hppm plan --local --map FILE --queries FILE [options]\n"
+         "\n"
+         "Plans collision-free paths with the HPPM planner. --local runs the planning core\n"
+         "in this process (no server).\n"
+         "\n"
+         "Input:\n"
+         "  --local                 plan in-process on a map file\n"
+         "  --map FILE              map file (hppm-map/1, see formats/map-v1.md)\n"
+         "  --start X,Y --goal X,Y  one query\n"
+         "  --queries FILE          a batch (hppm-queries/1); results in query order\n"
+         "Output:\n"
+         "  --json                  one map-v1 path result JSON object per line, per query\n"
+         "                          (keys status, path, length, steps, time_ms, message)\n"
+         "                          default: human-readable summary lines\n"
+         "  --svg FILE              draw the map, start/goal, path(s) and failed tracks\n"
+         "Planner options:\n"
+         "  --strategy NAME         direct | paper | robust (default robust)\n"
+         "  --deadline-ms N         wall-clock budget per query in ms, 0 = none (default "
+      << kDefaultDeadlineMs
+      << ")\n"
+         "  --max-steps N           step limit per traced curve (default automatic)\n"
+         "  --obstacle-repulsion P  |p_i| of every circle, normalised units (default automatic)\n"
+         "  --wall-repulsion P      |p_i| of the four walls (default automatic)\n"
+         "  --threads N             local planning threads (default: number of cores)\n"
+         "\n"
+         "Exit status: 0 every query ok; 1 some query not ok; 2 usage error; 3 bad map or\n"
+         "query file; 4 --svg cannot be written; 9 internal error (see hppm --help).\n";
+}
+
+PlanArgs parsePlanArgs(const std::vector<std::string>& args, bool& help) {
+  PlanArgs a;
+  a.threads = std::max(1u, std::thread::hardware_concurrency());
+  ArgReader in(args);
+  std::optional<std::string> v;
+  while (in.next()) {
+    if (in.is("--help") || in.is("-h")) {
+      help = true;
+      return a;
+    }
+    if (in.is("--local")) {
+      a.local = true;
+    } else if (in.is("--json")) {
+      a.json = true;
+    } else if ((v = in.value("--map"))) {
+      a.map = *v;
+    } else if ((v = in.value("--start"))) {
+      a.start = parsePoint(*v, "--start");
+    } else if ((v = in.value("--goal"))) {
+      a.goal = parsePoint(*v, "--goal");
+    } else if ((v = in.value("--queries"))) {
+      a.queries_file = *v;
+    } else if ((v = in.value("--svg"))) {
+      a.svg_file = *v;
+    } else if ((v = in.value("--strategy"))) {
+      const auto s = parseStrategy(*v);
+      if (!s) throw UsageError("--strategy: expected direct, paper or robust (got '" + *v + "')");
+      a.options.strategy = *s;
+    } else if ((v = in.value("--deadline-ms"))) {
+      a.deadline_ms = parseDouble(*v, "--deadline-ms");
+      if (a.deadline_ms < 0) throw UsageError("--deadline-ms: must be >= 0 (got " + *v + ")");
+    } else if ((v = in.value("--max-steps"))) {
+      a.options.max_steps =
+          static_cast<std::uint32_t>(parseUnsigned(*v, "--max-steps", 0xffffffffu));
+    } else if ((v = in.value("--obstacle-repulsion"))) {
+      a.options.obstacle_repulsion = parseDouble(*v, "--obstacle-repulsion");
+    } else if ((v = in.value("--wall-repulsion"))) {
+      a.options.wall_repulsion = parseDouble(*v, "--wall-repulsion");
+    } else if ((v = in.value("--threads"))) {
+      a.threads = static_cast<unsigned>(parseUnsigned(*v, "--threads", 256));
+      if (a.threads == 0) throw UsageError("--threads: must be >= 1");
+    } else if ((v = in.value("--timeout"))) {
+      a.timeout_ms = parseDouble(*v, "--timeout");
+    } else {
+      in.unknown();
+    }
+  }
+  if (a.map.empty()) throw UsageError("--map is required");
+  const bool single = a.start || a.goal;
+  if (single && !a.queries_file.empty()) {
+    throw UsageError("give either --start/--goal or --queries, not both");
+  }
+  if (!single && a.queries_file.empty()) throw UsageError("give --start and --goal, or --queries");
+  if (single && !(a.start && a.goal)) throw UsageError("--start and --goal go together");
+  a.options.deadline_ms = a.deadline_ms;
+  if (const Status s = validateOptions(a.options); !s) throw UsageError(s.message());
+  return a;
+}
+
+int runLocalPlan(const PlanArgs& args) {
+  Result<Map> map = loadMapFile(args.map);
+  if (!map) {
+    std::cerr << "hppm: error: " << map.status().message() << "\n";
+    return kExitBadInput;
+  }
+  std::vector<Query> queries;
+  if (!args.queries_file.empty()) {
+    Result<QuerySet> set = loadQueriesFile(args.queries_file);
+    if (!set) {
+      std::cerr << "hppm: error: " << set.status().message() << "\n";
+      return kExitBadInput;
+    }
+    if (!set.value().map.empty() && set.value().map != map.value().name) {
+      std::cerr << "hppm: warning: " << args.queries_file << " is for map '" << set.value().map
+                << "', planning on '" << map.value().name << "'\n";
+    }
+    queries = std::move(set.value().queries);
+  } else {
+    queries.push_back({*args.start, *args.goal});
+  }
+
+  auto prepared = PreparedMap::build(map.value());
+  if (!prepared) {
+    std::cerr << "hppm: error: " << args.map << ": " << prepared.status().message() << "\n";
+    return kExitBadInput;
+  }
+  const std::vector<PlanResult> results = planLocally(*prepared.value(), queries, args);
+  return reportResults(map.value(), queries, results, args, std::cout, std::cerr);
+}
+
+int runPlan(const GlobalOptions& global, const std::vector<std::string>& argv) {
+  PlanArgs args;
+  try {
+    bool help = false;
+    args = parsePlanArgs(argv, help);
+    if (help) {
+      printPlanHelp(std::cout);
+      return kExitOk;
+    }
+  } catch (const UsageError& e) {
+    std::cerr << "hppm plan: error: " << e.what() << "\n(see hppm plan --help)\n";
+    return kExitUsage;
+  }
+  return args.local ? runLocalPlan(args) : runRemotePlan(global, args);
+}
+
+}  // namespace
+
+const Command& planCommand() {
+  static const Command command{"plan", "plan paths on a map (--local: in-process)", &runPlan,
+                               &printPlanHelp};
+  return command;
+}
+
+}  // namespace hppm::cli

@@ -1,0 +1,56 @@
+#pragma once
+/// @file plan_support.hpp
+/// Pieces of `hppm plan` shared by its local mode (here) and its remote mode (through
+/// hppmd, added with the client library): the parsed arguments, local planning, and the
+/// printing of results (human-readable or map-v1 JSON lines) plus the SVG picture.
+
+#include <iosfwd>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "command.hpp"
+#include "hppm/common/map.hpp"
+#include "hppm/common/plan_result.hpp"
+#include "hppm/common/planner.hpp"
+#include "hppm/common/planner_options.hpp"
+
+namespace hppm::cli {
+
+/// Per-query deadline when --deadline-ms is not given, milliseconds.
+inline constexpr double kDefaultDeadlineMs = 10000.0;
+
+/// `hppm plan` arguments after parsing (syntax checked; files not yet read).
+struct PlanArgs {
+  bool local = false;                 ///< --local: plan in-process, no server
+  std::string map;                    ///< --map: a map file (local) or a map id (remote)
+  std::optional<common::Vec2> start;  ///< --start X,Y
+  std::optional<common::Vec2> goal;   ///< --goal X,Y
+  std::string queries_file;           ///< --queries FILE
+  bool json = false;                  ///< --json: one map-v1 path result per line
+  std::string svg_file;               ///< --svg FILE (empty: no picture)
+  common::PlannerOptions options;     ///< strategy, steps, repulsions; deadline_ms filled in
+  /// Per-query wall-clock budget, ms; 0 = unlimited. Also copied to options.deadline_ms.
+  double deadline_ms = kDefaultDeadlineMs;
+  unsigned threads = 1;               ///< --threads: local planning threads (>= 1)
+  std::optional<double> timeout_ms;   ///< --timeout MS (remote only: reserved)
+};
+
+/// Plans every query on the prepared map with `threads` local threads: queries run in
+/// parallel, each on its own deadline, and submap tasks share the same pool. Results are in
+/// query order and do not depend on the thread count. Never throws.
+std::vector<common::PlanResult> planLocally(const common::PreparedMap& map,
+                                            const std::vector<common::Query>& queries,
+                                            const PlanArgs& args);
+
+/// Prints the results (JSON lines or human-readable) to `out`, writes the SVG if asked,
+/// and maps the outcome to an exit code (kExitOk, kExitQueryFailed or kExitOutputError).
+int reportResults(const common::Map& map, const std::vector<common::Query>& queries,
+                  const std::vector<common::PlanResult>& results, const PlanArgs& args,
+                  std::ostream& out, std::ostream& err);
+
+/// `hppm plan` without --local: through hppmd. Provided by the client work; until then it
+/// reports that this build has no service client.
+int runRemotePlan(const GlobalOptions& global, const PlanArgs& args);
+
+}  // namespace hppm::cli
