@@ -43,3 +43,10 @@ set_tests_properties(bench_scenarios_smoke PROPERTIES
   LABELS integration
   TIMEOUT 300
   ENVIRONMENT "HPPM_BENCH_QUERIES=1;HPPM_BENCH_BUDGETS=0.01;HPPM_BENCH_ROUNDS=1;HPPM_BENCH_RRTCONNECT_TIMEOUT=0.2;HPPM_BENCH_DEADLINE_MS=5000")
+# The benchmark's exact collision checker decides path validity: unit-test it.
+if(HPPM_BUILD_TESTS)
+  hppm_add_test(NAME test_bench_exact_checker LABEL unit
+    SOURCES test_exact_checker.cpp exact_checker.cpp
+    LIBS hppm::common)
+  target_include_directories(test_bench_exact_checker PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+endif()
