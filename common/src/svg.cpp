@@ -161,21 +161,32 @@ std::string renderSvg(const Map& map, const std::vector<SvgQuery>& queries,
     out += "<rect class=\"goal\" x=\"" + fmt(f.px(q.goal.x) - marker) + "\" y=\"" +
            fmt(f.py(q.goal.y) - marker) + "\" width=\"" + fmt(2 * marker) + "\" height=\"" +
            fmt(2 * marker) + "\" fill=\"#e00000\" stroke=\"black\" stroke-width=\"1\"/>\n";
-    if (queries.size() > 1 || (q.result && q.result->status != StatusCode::Ok)) {
-      // Appended piecewise: GCC 12 warns falsely (-Wrestrict) on "literal" + std::string&&.
-      std::string label = "q";
-      label += std::to_string(i);
-      if (q.result && q.result->status != StatusCode::Ok) {
-        label += ' ';
-        label += statusName(q.result->status);
-      }
-      out += "<text class=\"label\" x=\"" + fmt(f.px(q.start.x) + marker + 2) + "\" y=\"" +
-             fmt(f.py(q.start.y) - marker - 2) +
-             "\" font-family=\"sans-serif\" font-size=\"11\" fill=\"#222\">" + xmlEscape(label) +
-             "</text>\n";
-    }
   }
   out += "</g>\n";
+
+  // Labels outside the clip so that they stay readable near the walls.
+  auto label = [&](Vec2 at, const std::string& text) {
+    const double x = std::min(f.px(at.x) + marker + 2, pic_w - 6.5 * static_cast<double>(text.size()));
+    const double y = std::max(f.py(at.y) - marker - 2, kMarginPx + kTitlePx - 4);
+    out += "<text class=\"label\" x=\"" + fmt(x) + "\" y=\"" + fmt(y) +
+           "\" font-family=\"sans-serif\" font-size=\"11\" fill=\"#222\">" + xmlEscape(text) +
+           "</text>\n";
+  };
+  for (std::size_t i = 0; i < queries.size(); ++i) {
+    const SvgQuery& q = queries[i];
+    const bool failed = q.result && q.result->status != StatusCode::Ok;
+    if (queries.size() <= 1 && !failed) continue;
+    // Appended piecewise: GCC 12 warns falsely (-Wrestrict) on "literal" + std::string&&.
+    std::string text = "q";
+    text += std::to_string(i);
+    if (queries.size() > 1) label(q.goal, text);  // goal marked with the query's index
+    if (failed) {
+      text += ' ';
+      text += statusName(q.result->status);
+    }
+    label(q.start, text);
+  }
+
 
   // Legend.
   const double ly = pic_h - kLegendPx / 2 - 4;
