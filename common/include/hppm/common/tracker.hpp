@@ -19,6 +19,7 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -73,6 +74,9 @@ struct TrackOptions {
   std::uint32_t max_steps = 0;  ///< spherical-algorithm steps
   double initial_step = 0.0;    ///< initial sphere radius (frame units)
   double max_step = 0.0;        ///< largest sphere radius (frame units)
+  /// When set, every accepted point must lie in this closed box (e.g. the map's bounds);
+  /// a step leaving it is retried smaller, like a step into a prohibited area.
+  std::optional<Bounds> keep_inside;
 };
 
 /// The outcome of tracing one curve.

@@ -48,6 +48,10 @@ inline constexpr double kWallRepulsionGain = 2e-3;
 /// Obstacles whose centre lies within this signed distance of the line A->B (relative to
 /// their radius) are "on the line": ties are broken deterministically (see repulsion.cpp).
 inline constexpr double kOnLineTieFraction = 1e-9;
+/// Circles closer than this fraction of their radii sum (gap < f (r_i + r_j)) are one
+/// cluster with one sign: a + and a - area touching make a cusp the curve runs into, and a
+/// hairline gap between them forces tiny steps.
+inline constexpr double kClusterGapFraction = 0.1;
 
 // ---------------------------------------------------------------------------------------
 // Spherical algorithm (eqs. 10-14)
@@ -57,8 +61,6 @@ inline constexpr double kOnLineTieFraction = 1e-9;
 inline constexpr double kNewtonTolerance = 1e-6;
 /// Paper: j_max = 20 Newton-Raphson iterations (eq. 13).
 inline constexpr int kNewtonMaxIterations = 20;
-/// Newton iterations after which a step counts as "hard" (no radius growth).
-inline constexpr int kNewtonEasyIterations = 3;
 /// |det J| / (product of row norms) below this is a singular Jacobian (eq. 13).
 inline constexpr double kSingularJacobianRcond = 1e-14;
 
@@ -68,11 +70,16 @@ inline constexpr double kInitialStep = 2e-3;
 inline constexpr double kMaxStep = 0.04;
 /// Smallest sphere radius before the step is declared impossible.
 inline constexpr double kMinStep = 1e-10;
-/// Radius growth after kEasyStepsBeforeGrowth easy steps (Bertini: x2 after 5 successes).
-inline constexpr double kStepGrowth = 1.6;
-inline constexpr int kEasyStepsBeforeGrowth = 2;
+/// Step control: after each accepted step the radius is scaled by kTargetTurn / (turn of the
+/// tangent over that step), clamped to [kStepShrink, kStepGrowth]. A tangent turn of about
+/// 0.1 rad per step keeps the chord within ~1% of r of the curve and Newton at 1-2
+/// iterations; the clamp avoids oscillation (Bertini doubles at most, HOMPACK caps growth).
+inline constexpr double kTargetTurn = 0.1;
+inline constexpr double kStepGrowth = 2.0;
 /// Radius shrink on a failed step (predictor blocked, divergence, reversion, chord hit).
 inline constexpr double kStepShrink = 0.5;
+/// Steps that needed more Newton iterations than this do not grow the radius.
+inline constexpr int kNewtonEasyIterations = 2;
 /// Consecutive failed attempts of one step before the tracker gives up on it.
 inline constexpr int kMaxStepRetries = 48;
 /// Minimum cosine between the tangent and the accepted chord direction. Larger angles mean
@@ -80,8 +87,6 @@ inline constexpr int kMaxStepRetries = 48;
 inline constexpr double kMinChordCos = 0.8;
 /// Minimum cosine between consecutive unit tangents. Sharper turns are retried smaller.
 inline constexpr double kMinTangentCos = 0.7;
-/// Cosine above which a step counts as easy (curve nearly straight at this radius).
-inline constexpr double kEasyTangentCos = 0.995;
 
 /// Steps per traced curve when the caller gives no limit.
 inline constexpr std::uint32_t kDefaultMaxSteps = 200'000;
@@ -95,9 +100,11 @@ inline constexpr double kStagnationArcSlack = 2.0;
 /// The curve may not leave the box spanned by the field and A, B, grown by this margin
 /// (lambda is affine in position, so this is the "lambda range" check).
 inline constexpr double kEscapeMargin = 1.0;
-/// The crossing of lambda = 1 is accepted as reaching B when it is this close to B
-/// (in units of the current sphere radius, plus kGoalAbsTolerance).
-inline constexpr double kGoalCaptureFactor = 2.0;
-inline constexpr double kGoalAbsTolerance = 1e-7;
+/// Stagnation also when this many steps pass without getting closer to B (tiny steps
+/// crawling into a cusp where a + and a - prohibited area touch).
+inline constexpr std::uint32_t kStagnationSteps = 20'000;
+/// A crossing of lambda = 1 is B when Newton on (f1, f2) = 0 from the crossing lands within
+/// this distance of B; otherwise it is another root of f2 on L1 and tracking continues.
+inline constexpr double kGoalCaptureDistance = 1e-5;
 
 }  // namespace hppm::common::tuning

@@ -1,0 +1,186 @@
+// Obstacle field W (paper eqs. 8-9) with superellipse walls (eqs. 15-16).
+//
+// Symbols: C_i = (x - x_i)^2 + (y - y_i)^2 - rc_i^2 (eq. 9); outside circle i its term of W is
+// p_i / (2 C_i) (eq. 8, |C| + C = 2C), with dW/dx = -p_i (x - x_i) / C_i^2. Walls: R_j of
+// eq. 16, term p_j / (2 R_j) (eq. 15), dW/dx = -p_j (dR_j/dx) / (2 R_j^2).
+#include "hppm/common/field.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "hppm/common/tuning.hpp"
+#include "spatial_grid.hpp"
+
+// The hot loop is compiled twice (AVX2 and baseline) and picked at load time, so the build
+// stays portable (no -march=native). The clones compute bit-identical results: the loop
+// has a fixed accumulation order, and FMA contraction is off in ISO C++ mode.
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__ELF__) && \
+    !defined(HPPM_NO_TARGET_CLONES)
+#define HPPM_FIELD_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define HPPM_FIELD_CLONES
+#endif
+
+namespace hppm::common {
+namespace {
+
+constexpr std::size_t kLanes = tuning::kFieldLanes;
+// Inert padding entry: far away (C ~ 2e200, still finite), zero repulsion.
+constexpr double kFarAway = 1e100;
+
+struct Sums {
+  double w, wx, wy, min_c;
+};
+
+// Sum over circles, branch-free, with kLanes independent accumulators (fixed order, so the
+// result does not depend on the vector width). Returns sum p/C (W is half of it), the
+// gradient sums and min C. n is a multiple of kLanes.
+HPPM_FIELD_CLONES
+Sums sumCircles(const double* __restrict cx, const double* __restrict cy,
+                const double* __restrict r2, const double* __restrict p, std::size_t n,
+                double x, double y) noexcept {
+  double w[kLanes], gx[kLanes], gy[kLanes], mc[kLanes];
+  for (std::size_t l = 0; l < kLanes; ++l) {
+    w[l] = 0.0;
+    gx[l] = 0.0;
+    gy[l] = 0.0;
+    mc[l] = std::numeric_limits<double>::max();
+  }
+  for (std::size_t i = 0; i < n; i += kLanes) {
+    for (std::size_t l = 0; l < kLanes; ++l) {
+      const double dx = x - cx[i + l];
+      const double dy = y - cy[i + l];
+      const double c = dx * dx + dy * dy - r2[i + l];  // eq. 9
+      const double inv = 1.0 / c;
+      const double t = p[i + l] * inv;  // p / C = 2 * (eq. 8 term)
+      const double g = t * inv;         // p / C^2
+      w[l] += t;
+      gx[l] -= g * dx;
+      gy[l] -= g * dy;
+      mc[l] = c < mc[l] ? c : mc[l];
+    }
+  }
+  Sums s{0.0, 0.0, 0.0, std::numeric_limits<double>::max()};
+  for (std::size_t l = 0; l < kLanes; ++l) {
+    s.w += w[l];
+    s.wx += gx[l];
+    s.wy += gy[l];
+    // NaN-propagating min: a NaN C (never from finite inputs) makes the point blocked.
+    s.min_c = (mc[l] < s.min_c || mc[l] != mc[l]) ? mc[l] : s.min_c;
+  }
+  return s;
+}
+
+// u^(2 eta) and d/du of it, for integer eta >= 1.
+inline void evenPower(double u, int eta, double& value, double& derivative) noexcept {
+  const double u2 = u * u;
+  double pw = 1.0;  // u2^(eta - 1)
+  for (int k = 1; k < eta; ++k) pw *= u2;
+  value = pw * u2;
+  derivative = 2.0 * eta * pw * u;  // 2 eta u^(2 eta - 1)
+}
+
+}  // namespace
+
+std::array<SuperellipseWall, 4> confiningWalls(const Bounds& rect, std::array<double, 4> p) {
+  const double w = rect.width();
+  const double h = rect.height();
+  const double size = std::max(w, h);
+  const double gap = tuning::kWallGap * size;
+  const double t = tuning::kWallHalfThickness * size;
+  const double over = tuning::kWallCornerOverlap * size;
+  const double cx = 0.5 * (rect.min.x + rect.max.x);
+  const double cy = 0.5 * (rect.min.y + rect.max.y);
+  const int eta = tuning::kWallEta;
+  // The inner face of each superellipse (where R = 0 on the axis) sits `gap` outside the
+  // side; along the side it extends `gap + over` past the corners so neighbours overlap.
+  std::array<SuperellipseWall, 4> walls{};
+  walls[0] = {{cx, rect.min.y - gap - t}, 0.5 * w + gap + over, t, eta, p[0]};  // bottom
+  walls[1] = {{rect.max.x + gap + t, cy}, t, 0.5 * h + gap + over, eta, p[1]};  // right
+  walls[2] = {{cx, rect.max.y + gap + t}, 0.5 * w + gap + over, t, eta, p[2]};  // top
+  walls[3] = {{rect.min.x - gap - t, cy}, t, 0.5 * h + gap + over, eta, p[3]};  // left
+  return walls;
+}
+
+ObstacleField::ObstacleField() { build(); }
+
+ObstacleField::ObstacleField(std::span<const Circle> circles, std::span<const double> repulsion,
+                             std::span<const SuperellipseWall> walls)
+    : circles_(circles.begin(), circles.end()), walls_(walls.begin(), walls.end()) {
+  p_.assign(repulsion.begin(), repulsion.end());
+  p_.resize(circles_.size(), 0.0);
+  build();
+}
+
+ObstacleField::~ObstacleField() = default;
+ObstacleField::ObstacleField(const ObstacleField&) = default;
+ObstacleField& ObstacleField::operator=(const ObstacleField&) = default;
+ObstacleField::ObstacleField(ObstacleField&&) noexcept = default;
+ObstacleField& ObstacleField::operator=(ObstacleField&&) noexcept = default;
+
+void ObstacleField::build() {
+  const std::size_t n = circles_.size();
+  const std::size_t padded = (n + kLanes - 1) / kLanes * kLanes;
+  cx_.assign(padded, kFarAway);
+  cy_.assign(padded, kFarAway);
+  r2_.assign(padded, 0.0);
+  p_.resize(padded, 0.0);
+  double min_x = std::numeric_limits<double>::infinity(), min_y = min_x;
+  double max_x = -min_x, max_y = -min_x;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Circle& c = circles_[i];
+    cx_[i] = c.x;
+    cy_[i] = c.y;
+    r2_[i] = c.r * c.r;
+    min_x = std::min(min_x, c.x - c.r);
+    max_x = std::max(max_x, c.x + c.r);
+    min_y = std::min(min_y, c.y - c.r);
+    max_y = std::max(max_y, c.y + c.r);
+  }
+  for (const SuperellipseWall& w : walls_) {
+    min_x = std::min(min_x, w.centre.x - w.alpha);
+    max_x = std::max(max_x, w.centre.x + w.alpha);
+    min_y = std::min(min_y, w.centre.y - w.beta);
+    max_y = std::max(max_y, w.centre.y + w.beta);
+  }
+  if (min_x > max_x) {
+    extent_ = Bounds{};
+  } else {
+    extent_ = Bounds{{min_x, min_y}, {max_x, max_y}};
+  }
+  grid_ = n > 0 ? std::make_shared<const detail::CircleGrid>(circles_) : nullptr;
+}
+
+FieldSample ObstacleField::evaluate(double x, double y) const noexcept {
+  const Sums s = sumCircles(cx_.data(), cy_.data(), r2_.data(), p_.data(), cx_.size(), x, y);
+  FieldSample out;
+  out.w = 0.5 * s.w;
+  out.wx = s.wx;
+  out.wy = s.wy;
+  out.min_c = s.min_c;
+  for (const SuperellipseWall& wall : walls_) {
+    double pu, du, pv, dv;
+    evenPower((x - wall.centre.x) / wall.alpha, wall.eta, pu, du);
+    evenPower((y - wall.centre.y) / wall.beta, wall.eta, pv, dv);
+    const double r = pu + pv - 1.0;  // eq. 16
+    const double inv = 1.0 / r;
+    const double t = 0.5 * wall.p * inv;  // eq. 15 outside the wall
+    out.w += t;
+    // d/dx [p / (2R)] = -p R_x / (2 R^2), R_x = du / alpha.
+    out.wx -= t * inv * du / wall.alpha;
+    out.wy -= t * inv * dv / wall.beta;
+    out.min_c = (r < out.min_c || r != r) ? r : out.min_c;
+  }
+  if (!std::isfinite(out.w) || !std::isfinite(out.wx) || !std::isfinite(out.wy)) {
+    // Overflow just outside a boundary (C ~ 1e-160): report as prohibited, never inf.
+    out.min_c = std::min(out.min_c, 0.0);
+  }
+  return out;
+}
+
+bool ObstacleField::segmentFree(Vec2 a, Vec2 b) const noexcept {
+  return grid_ == nullptr || grid_->segmentFree(a, b);
+}
+
+}  // namespace hppm::common

@@ -1,0 +1,115 @@
+// The planning façade: validate, dispatch by strategy, validate the path, fill statistics.
+#include "hppm/common/planner.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <exception>
+#include <string>
+
+#include "hppm/common/path_validator.hpp"
+#include "number_text.hpp"
+#include "prepared_map_data.hpp"
+#include "strategies.hpp"
+
+namespace hppm::common {
+namespace {
+
+using detail::numberText;
+
+Status checkPoint(const PreparedMap& map, Vec2 p, const char* name, StatusCode not_free) {
+  const std::string n(name);
+  if (!std::isfinite(p.x)) {
+    return {StatusCode::InvalidRequest, n + ".x: must be finite (got " + numberText(p.x) + ")"};
+  }
+  if (!std::isfinite(p.y)) {
+    return {StatusCode::InvalidRequest, n + ".y: must be finite (got " + numberText(p.y) + ")"};
+  }
+  const std::string where = n + " (" + numberText(p.x) + ", " + numberText(p.y) + ")";
+  const Bounds& b = map.space().bounds;
+  if (!b.contains(p)) {
+    return {not_free, where + " lies outside the bounds [" + numberText(b.min.x) + ", " +
+                          numberText(b.max.x) + "] x [" + numberText(b.min.y) + ", " +
+                          numberText(b.max.y) + "] (shrunk by the robot radius)"};
+  }
+  if (const std::ptrdiff_t c = map.data().grid.firstContaining(p); c >= 0) {
+    return {not_free, where + " lies inside circles[" + std::to_string(c) +
+                          "] (grown by the robot radius)"};
+  }
+  return Status::ok();
+}
+
+PlanResult dispatch(const PreparedMap& map, const PlanRequest& request,
+                    const StopCondition& stop, TaskExecutor& executor) {
+  switch (request.options.strategy) {
+    case Strategy::Paper:
+#ifdef HPPM_HAVE_PAPER_STRATEGY
+      return detail::planPaper(map, request, stop, executor);
+#else
+      break;
+#endif
+    case Strategy::Robust:
+#ifdef HPPM_HAVE_ROBUST_STRATEGY
+      return detail::planRobust(map, request, stop, executor);
+#else
+      break;
+#endif
+    case Strategy::Direct:
+      break;
+  }
+  return detail::planDirect(map, request, stop, executor);
+}
+
+}  // namespace
+
+Status validateRequest(const PreparedMap& map, const PlanRequest& request) {
+  if (Status s = validateOptions(request.options); !s) return s;
+  if (Status s = checkPoint(map, request.start, "start", StatusCode::StartNotFree); !s) return s;
+  if (Status s = checkPoint(map, request.goal, "goal", StatusCode::GoalNotFree); !s) return s;
+  return Status::ok();
+}
+
+PlanResult plan(const PreparedMap& map, const PlanRequest& request, const StopCondition& stop,
+                TaskExecutor& executor) {
+  const auto t0 = std::chrono::steady_clock::now();
+  PlanResult res;
+  res.strategy = request.options.strategy;
+  try {
+    if (Status s = validateRequest(map, request); !s) {
+      res.status = s.code();
+      res.message = s.message();
+    } else if (request.start == request.goal) {
+      res.status = StatusCode::Ok;
+      res.path = {request.start, request.goal};
+    } else {
+      const StopCondition st = detail::requestStop(stop, request.options);
+      res = dispatch(map, request, st, executor);
+    }
+    if (res.status == StatusCode::Ok) {
+      // Never return an invalid path: independent validation of whatever the strategy made.
+      if (Status v = validatePath(map, res.path, request.start, request.goal); !v) {
+        res.failed_tracks.push_back({std::move(res.path), StatusCode::InvalidPath, v.message()});
+        res.path.clear();
+        res.status = StatusCode::InvalidPath;
+        res.message = "path failed validation: " + v.message();
+      }
+    } else {
+      res.path.clear();
+    }
+  } catch (const std::exception& e) {
+    res = PlanResult{};
+    res.strategy = request.options.strategy;
+    res.status = StatusCode::Internal;
+    res.message = std::string("internal error: ") + e.what();
+  } catch (...) {
+    res = PlanResult{};
+    res.strategy = request.options.strategy;
+    res.status = StatusCode::Internal;
+    res.message = "internal error: unknown exception";
+  }
+  res.length = res.status == StatusCode::Ok ? polylineLength(res.path) : 0.0;
+  res.time_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  return res;
+}
+
+}  // namespace hppm::common

@@ -1,0 +1,188 @@
+// Repulsion rule for the obstacle field (paper eqs. 8 and 15).
+//
+// Sign. The traced curve is the zero set of G = l + W - Q with l linear (tracker.hpp). Near
+// an obstacle with p_i > 0, W -> +inf, so {G > 0} contains a "bubble" around it. When the
+// bubble lies on the side where l > 0 it merges with that half-plane and the curve passes
+// the obstacle on the side toward the line AB (the short detour); on the other side it
+// would be an isolated closed curve (the paper's EHC) and the curve would wander. Hence
+// sign(p_i) = sign(l0(centre_i)), l0 the obstacle-free linear part (zero on AB). An obstacle
+// whose centre lies on AB (|distance| <= kOnLineTieFraction * r_i) gets +, deterministically:
+// either side is a valid detour.
+//
+// Clusters. Where a + and a - prohibited area touch, G takes every value at the contact
+// point: the zero set runs into that point and ends there (a cusp the tracker crawls into
+// with ever smaller steps). So circles that overlap or nearly touch (gap below
+// kClusterGapFraction of the radii sum) form a cluster that gets ONE sign: that of the
+// midpoint of the cluster's extent across the line AB (for a single circle: its centre),
+// i.e. the curve goes round the cluster on its shorter side. A cluster that reaches outside
+// the confining rectangle touches a wall, and takes that wall's sign for the same reason.
+//
+// Magnitude. |p_i| = kObstacleRepulsionGain * s * r_i^3 with s = |grad l0|. For a curve
+// meeting an obstacle head-on the level set p / (2C) = s d keeps a clearance proportional
+// to r_i, independent of the leg's direction and length; the far-field influence of many
+// small obstacles (r^3 / d^2) stays small, so the curve hugs the line AB except where it
+// must go round. Walls: |p_j| = kWallRepulsionGain * s: strong only within a few hundredths
+// of the wall face (eq. 15 term ~ p beta / (4 eta delta)), negligible in the interior.
+#include "repulsion.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <unordered_map>
+
+#include "hppm/common/tuning.hpp"
+
+namespace hppm::common::detail {
+namespace {
+
+struct Slopes {
+  double m1, m2;
+};
+
+Slopes slopes(Vec2 a, Vec2 b) noexcept {
+  const double dx = b.x - a.x, dy = b.y - a.y;
+  return dx * dy >= 0.0 ? Slopes{-4.0, -1.0} : Slopes{4.0, 1.0};
+}
+
+std::uint32_t findRoot(std::vector<std::uint32_t>& parent, std::uint32_t i) {
+  while (parent[i] != i) {
+    parent[i] = parent[parent[i]];
+    i = parent[i];
+  }
+  return i;
+}
+
+}  // namespace
+
+std::vector<std::uint32_t> clusterCircles(std::span<const Circle> circles) {
+  const std::size_t n = circles.size();
+  std::vector<std::uint32_t> parent(n);
+  std::iota(parent.begin(), parent.end(), 0u);
+  if (n == 0) return parent;
+  double max_r = 0.0;
+  for (const Circle& c : circles) max_r = std::max(max_r, c.r);
+  const double reach = 2.0 * max_r * (1.0 + tuning::kClusterGapFraction);
+  const double inv = 1.0 / reach;
+  // Hash grid with cells of size `reach`: touching circles are in neighbouring cells.
+  std::unordered_map<std::int64_t, std::vector<std::uint32_t>> cells;
+  cells.reserve(n);
+  auto key = [](std::int64_t i, std::int64_t j) { return i * 4'000'037 + j; };
+  std::vector<std::int64_t> ci(n), cj(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    ci[k] = static_cast<std::int64_t>(std::floor(circles[k].x * inv));
+    cj[k] = static_cast<std::int64_t>(std::floor(circles[k].y * inv));
+    cells[key(ci[k], cj[k])].push_back(static_cast<std::uint32_t>(k));
+  }
+  for (std::size_t k = 0; k < n; ++k) {
+    const Circle& a = circles[k];
+    for (std::int64_t di = -1; di <= 1; ++di) {
+      for (std::int64_t dj = -1; dj <= 1; ++dj) {
+        const auto it = cells.find(key(ci[k] + di, cj[k] + dj));
+        if (it == cells.end()) continue;
+        for (const std::uint32_t m : it->second) {
+          if (m <= k) continue;
+          const Circle& b = circles[m];
+          const double reach_ab = (a.r + b.r) * (1.0 + tuning::kClusterGapFraction);
+          const double dx = a.x - b.x, dy = a.y - b.y;
+          if (dx * dx + dy * dy < reach_ab * reach_ab) {
+            const std::uint32_t ra = findRoot(parent, static_cast<std::uint32_t>(k));
+            const std::uint32_t rb = findRoot(parent, m);
+            if (ra != rb) parent[std::max(ra, rb)] = std::min(ra, rb);  // deterministic
+          }
+        }
+      }
+    }
+  }
+  for (std::size_t k = 0; k < n; ++k) parent[k] = findRoot(parent, static_cast<std::uint32_t>(k));
+  return parent;
+}
+
+double linearScale(Vec2 a, Vec2 b) noexcept {
+  const Slopes m = slopes(a, b);
+  const double dx = b.x - a.x, dy = b.y - a.y;
+  const double f1a = dy - m.m1 * dx;  // L1(A)
+  return std::abs(m.m2 - m.m1) * std::hypot(dx, dy) / std::abs(f1a);
+}
+
+double signedSide(Vec2 a, Vec2 b, Vec2 c) noexcept {
+  const Slopes m = slopes(a, b);
+  const double dx = b.x - a.x, dy = b.y - a.y;
+  const double f1a = dy - m.m1 * dx;
+  // grad l0 = (m2 - m1) / f1(A) * (dy, -dx)  (derived from l0 = L2 - k0 L1).
+  const double sign = ((m.m2 - m.m1) / f1a) > 0.0 ? 1.0 : -1.0;
+  const double len = std::hypot(dx, dy);
+  return sign * ((c.x - a.x) * dy - (c.y - a.y) * dx) / len;
+}
+
+std::vector<double> obstacleRepulsions(std::span<const Circle> circles, Vec2 a, Vec2 b,
+                                       const RepulsionOverrides& overrides,
+                                       const Bounds* confine) {
+  const double s = linearScale(a, b);
+  const std::size_t n = circles.size();
+  const std::vector<std::uint32_t> cluster = clusterCircles(circles);
+  // Per cluster: extent across AB (signed distances), and the wall sign if it touches one.
+  std::vector<double> lo(n, std::numeric_limits<double>::infinity());
+  std::vector<double> hi(n, -std::numeric_limits<double>::infinity());
+  std::vector<double> wall_sign(n, 0.0);
+  std::array<double, 4> wall_p{};
+  if (confine != nullptr) wall_p = wallRepulsions(*confine, a, b, overrides);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Circle& c = circles[i];
+    const double side = signedSide(a, b, {c.x, c.y});
+    const std::uint32_t k = cluster[i];
+    lo[k] = std::min(lo[k], side - c.r);
+    hi[k] = std::max(hi[k], side + c.r);
+    if (confine != nullptr && wall_sign[k] == 0.0) {
+      // Order bottom, right, top, left (confiningWalls()).
+      const bool touches[4] = {c.y - c.r <= confine->min.y, c.x + c.r >= confine->max.x,
+                               c.y + c.r >= confine->max.y, c.x - c.r <= confine->min.x};
+      for (int j = 0; j < 4; ++j) {
+        if (touches[j]) {
+          wall_sign[k] = wall_p[j] < 0.0 ? -1.0 : 1.0;
+          break;
+        }
+      }
+    }
+  }
+  std::vector<double> p(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Circle& c = circles[i];
+    const std::uint32_t k = cluster[i];
+    double sign;
+    if (wall_sign[k] != 0.0) {
+      sign = wall_sign[k];
+    } else {
+      const double mid = 0.5 * (lo[k] + hi[k]);
+      sign = mid < -tuning::kOnLineTieFraction * c.r ? -1.0 : 1.0;
+    }
+    const double mag = overrides.obstacle > 0.0
+                           ? overrides.obstacle
+                           : tuning::kObstacleRepulsionGain * s * c.r * c.r * c.r;
+    p[i] = sign * mag;
+  }
+  return p;
+}
+
+std::array<double, 4> wallRepulsions(const Bounds& rect, Vec2 a, Vec2 b,
+                                     const RepulsionOverrides& overrides) {
+  const double s = linearScale(a, b);
+  const double mag = overrides.wall > 0.0 ? overrides.wall : tuning::kWallRepulsionGain * s;
+  const std::array<SuperellipseWall, 4> walls = confiningWalls(rect, {0, 0, 0, 0});
+  std::array<double, 4> p{};
+  for (std::size_t j = 0; j < 4; ++j) {
+    const double side = signedSide(a, b, walls[j].centre);
+    p[j] = (side < 0.0 ? -1.0 : 1.0) * mag;
+  }
+  return p;
+}
+
+ObstacleField makeLegField(std::span<const Circle> circles, const Bounds* confine, Vec2 a,
+                           Vec2 b, const RepulsionOverrides& overrides) {
+  const std::vector<double> p = obstacleRepulsions(circles, a, b, overrides, confine);
+  if (confine == nullptr) return ObstacleField(circles, p);
+  const auto walls = confiningWalls(*confine, wallRepulsions(*confine, a, b, overrides));
+  return ObstacleField(circles, p, walls);
+}
+
+}  // namespace hppm::common::detail
