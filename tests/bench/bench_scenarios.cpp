@@ -19,6 +19,7 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -168,7 +169,7 @@ void benchHppm(benchmark::State& state, std::size_t fi, Strategy strategy, unsig
 
 /// hppm robust (2 threads) median time on the solvable queries of a family: taken from its
 /// row when that ran, else measured here once per query.
-double hppmReferenceMs(std::size_t fi) {
+double measureHppmReferenceMs(std::size_t fi) {
   const Family& f = g_families[fi];
   if (auto row = g_store.find(f.name, hppmLabel(Strategy::Robust, 2))) {
     const RowSummary s = summarize(*row);
@@ -191,6 +192,14 @@ double hppmReferenceMs(std::size_t fi) {
     if (f.optimal[q]) solvable.push_back(t);
   }
   return solvable.empty() ? median(all) : median(solvable);
+}
+
+/// Cached per family so that RRT*, BIT* and PRM* get the same budget.
+double hppmReferenceMs(std::size_t fi) {
+  static std::vector<std::optional<double>> cache;
+  cache.resize(g_families.size());
+  if (!cache[fi]) cache[fi] = measureHppmReferenceMs(fi);
+  return *cache[fi];
 }
 
 // ---------------------------------------------------------------------------------------------
