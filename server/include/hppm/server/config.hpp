@@ -31,7 +31,9 @@ struct ServerConfig {
   std::uint32_t workers = 2;        ///< worker threads, [1, 256]
   std::uint32_t queue_capacity = 64;  ///< accepted-but-not-started requests, [1, 100000]
   RequestLimits limits;
-  common::PlannerOptions planner;   ///< defaults for fields a request leaves 0
+  /// Defaults for the option fields a request leaves 0 (the strategy always comes from the
+  /// request). deadline_ms must be > 0: every job has a deadline.
+  common::PlannerOptions planner{common::Strategy::Robust, 5000.0};
   std::string map_dir;              ///< *.map.json preloaded at start; empty = none
   std::uint32_t map_versions_kept = 2;  ///< newest versions kept per map id, [1, 100]
   std::uint32_t max_maps = 256;     ///< distinct map ids held, [1, 100000]

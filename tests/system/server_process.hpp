@@ -1,0 +1,196 @@
+#pragma once
+/// @file server_process.hpp
+/// System-test fixture: runs the real `hppmd` as a child process (posix_spawn), waits until
+/// it is ready, stops it with SIGTERM and reports its exit status. Header-only; used by the
+/// server-driven and the client-driven system tests.
+///
+///   hppm::test::ServerProcess server({.domain = 101, .args = {"--workers", "1"}});
+///   ASSERT_TRUE(server.start()) << server.error();   // waits for "hppmd ready"
+///   ... talk to it on domain 101 ...
+///   EXPECT_EQ(server.stop(), 0) << server.log();     // SIGTERM, exit status
+///
+/// The child gets `--domain N` (and `--maps DIR` unless `maps` is empty, `--config FILE`
+/// when `config` is set) before `args`; its environment is ours plus
+/// CYCLONEDDS_URI=file://HPPM_LOOPBACK_PROFILE, so it never leaves loopback. stdout and
+/// stderr go to `<HPPM_SYSTEST_LOG_DIR>/hppmd-<domain>-<n>.log` (kept for post-mortems;
+/// log() returns it). The destructor SIGKILLs a child that is still running.
+///
+/// Domain ids: every test (every ctest process) uses its own. Reserved ranges:
+/// tests/unit/dds 41-49; server-driven system tests 100-139; client-driven 140-199.
+///
+/// Compile definitions (set by hppm_add_system_test in tests/system/CMakeLists.txt):
+/// HPPMD_PATH, HPPM_LOOPBACK_PROFILE, HPPM_SYSTEST_LOG_DIR, HPPM_TEST_DATA_DIR, HPPM_SOURCE_DIR.
+
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/types.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+extern char** environ;
+
+namespace hppm::test {
+
+/// How to start one hppmd.
+struct ServerOptions {
+  std::uint32_t domain = 0;            ///< DDS domain id (required, unique per test)
+  std::vector<std::string> args = {};  ///< extra flags after --domain/--maps/--config
+  std::string config = {};             ///< --config FILE; empty = built-in defaults
+  /// --maps DIR; the sample maps by default; empty = no map preloaded.
+  std::string maps = std::string(HPPM_TEST_DATA_DIR) + "/maps";
+  std::chrono::milliseconds ready_timeout{30000};
+};
+
+/// Exit status values of stop()/wait() besides the child's own exit code.
+inline constexpr int kKilledBySignalBase = 1000;  ///< 1000 + signal number
+inline constexpr int kStillRunning = -1;          ///< did not exit within the timeout
+
+/// One hppmd child process. Not copyable.
+class ServerProcess {
+public:
+  explicit ServerProcess(ServerOptions options) : options_(std::move(options)) {}
+  ServerProcess(const ServerProcess&) = delete;
+  ServerProcess& operator=(const ServerProcess&) = delete;
+  ~ServerProcess() {
+    if (pid_ > 0 && !exited_) {
+      ::kill(pid_, SIGKILL);
+      int st = 0;
+      ::waitpid(pid_, &st, 0);
+    }
+  }
+
+  /// Spawns hppmd and waits for its readiness line. @return false (see error()) when the
+  /// spawn failed, the child exited, or it was not ready within ready_timeout.
+  bool start() {
+    static std::atomic<int> counter{0};
+    log_path_ = std::string(HPPM_SYSTEST_LOG_DIR) + "/hppmd-" +
+                std::to_string(options_.domain) + "-" + std::to_string(::getpid()) + "-" +
+                std::to_string(counter++) + ".log";
+    std::vector<std::string> argv_s = {HPPMD_PATH, "--domain", std::to_string(options_.domain)};
+    if (!options_.config.empty()) argv_s.insert(argv_s.end(), {"--config", options_.config});
+    if (!options_.maps.empty()) argv_s.insert(argv_s.end(), {"--maps", options_.maps});
+    argv_s.insert(argv_s.end(), options_.args.begin(), options_.args.end());
+    std::vector<char*> argv;
+    for (auto& a : argv_s) argv.push_back(a.data());
+    argv.push_back(nullptr);
+
+    std::vector<std::string> env_s;
+    for (char** e = environ; e && *e; ++e) {
+      if (std::strncmp(*e, "CYCLONEDDS_URI=", 15) != 0) env_s.emplace_back(*e);
+    }
+    env_s.push_back(std::string("CYCLONEDDS_URI=file://") + HPPM_LOOPBACK_PROFILE);
+    std::vector<char*> envp;
+    for (auto& e : env_s) envp.push_back(e.data());
+    envp.push_back(nullptr);
+
+    posix_spawn_file_actions_t fa;
+    posix_spawn_file_actions_init(&fa);
+    posix_spawn_file_actions_addopen(&fa, 1, log_path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC,
+                                     0644);
+    posix_spawn_file_actions_adddup2(&fa, 1, 2);
+    posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
+    // The child must not inherit a blocked-signal mask that would ignore SIGTERM.
+    posix_spawnattr_t attr;
+    posix_spawnattr_init(&attr);
+    sigset_t none;
+    sigemptyset(&none);
+    posix_spawnattr_setsigmask(&attr, &none);
+    posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGMASK);
+    const int rc = posix_spawn(&pid_, HPPMD_PATH, &fa, &attr, argv.data(), envp.data());
+    posix_spawn_file_actions_destroy(&fa);
+    posix_spawnattr_destroy(&attr);
+    if (rc != 0) {
+      pid_ = -1;
+      error_ = std::string("posix_spawn ") + HPPMD_PATH + ": " + std::strerror(rc);
+      return false;
+    }
+    exited_ = false;
+    const auto until = std::chrono::steady_clock::now() + options_.ready_timeout;
+    while (std::chrono::steady_clock::now() < until) {
+      if (log().find("hppmd ready") != std::string::npos) return true;
+      if (reap(false)) {
+        error_ = "hppmd exited during start-up (status " + std::to_string(exit_status_) +
+                 "); log:\n" + log();
+        return false;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    error_ = "hppmd not ready within " + std::to_string(options_.ready_timeout.count()) +
+             " ms; log:\n" + log();
+    return false;
+  }
+
+  /// Sends `sig` (SIGTERM by default) and waits up to `timeout` for the exit.
+  /// @return the exit code, kKilledBySignalBase + signal, or kStillRunning.
+  int stop(std::chrono::milliseconds timeout = std::chrono::milliseconds(30000),
+           int sig = SIGTERM) {
+    if (pid_ <= 0) return kStillRunning;
+    if (!exited_) ::kill(pid_, sig);
+    return wait(timeout);
+  }
+
+  /// Sends a signal without waiting (e.g. SIGKILL to simulate a crash).
+  void signal(int sig) {
+    if (pid_ > 0 && !exited_) ::kill(pid_, sig);
+  }
+
+  /// Waits up to `timeout` for the child to exit. @return as stop().
+  int wait(std::chrono::milliseconds timeout) {
+    const auto until = std::chrono::steady_clock::now() + timeout;
+    while (!reap(false)) {
+      if (std::chrono::steady_clock::now() >= until) return kStillRunning;
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    return exit_status_;
+  }
+
+  /// Whether the child is still running.
+  bool running() { return pid_ > 0 && !reap(false); }
+
+  /// The child's stdout+stderr so far.
+  std::string log() const {
+    std::ifstream in(log_path_);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+  }
+  const std::string& logPath() const { return log_path_; }
+  const std::string& error() const { return error_; }
+  pid_t pid() const { return pid_; }
+  std::uint32_t domain() const { return options_.domain; }
+
+private:
+  /// Collects the child's status if it exited. @return whether it has exited.
+  bool reap(bool block) {
+    if (pid_ <= 0) return true;
+    if (exited_) return true;
+    int st = 0;
+    const pid_t r = ::waitpid(pid_, &st, block ? 0 : WNOHANG);
+    if (r != pid_) return false;
+    exited_ = true;
+    exit_status_ = WIFEXITED(st) ? WEXITSTATUS(st)
+                                 : (WIFSIGNALED(st) ? kKilledBySignalBase + WTERMSIG(st) : -2);
+    return true;
+  }
+
+  ServerOptions options_;
+  pid_t pid_ = -1;
+  bool exited_ = true;
+  int exit_status_ = kStillRunning;
+  std::string log_path_;
+  std::string error_;
+};
+
+}  // namespace hppm::test
