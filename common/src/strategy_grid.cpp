@@ -207,25 +207,53 @@ SeparationProof proveSeparated(const FreeSpaceGrid& grid, const ConfigSpace& spa
 
 namespace {
 
-/// A roadmap cell near p whose centre p sees along an exactly free segment, or -1.
-std::int64_t attachCell(const FreeSpaceGrid& g, const CircleIndex& index, Vec2 p) {
+/// Per-query node states of the lattice: whether a cell centre is an exactly free point.
+enum : std::uint8_t { kUnknown = 0, kFreeNode = 1, kBlockedNode = 2 };
+
+struct Lattice {
+  const FreeSpaceGrid& g;
+  const CircleIndex& index;
+  std::vector<std::uint8_t> node;  // kUnknown / kFreeNode / kBlockedNode
+
+  bool nodeFree(int i, int j) {
+    const std::size_t c = g.index(i, j);
+    if (node[c] == kUnknown) {
+      node[c] = (g.underFree(c) || index.pointFree(g.centre(i, j))) ? kFreeNode : kBlockedNode;
+    }
+    return node[c] == kFreeNode;
+  }
+  /// Lattice edge (i, j) -> (i + di, j + dj). Orthogonal and diagonal edges between two
+  /// entirely free cells lie inside those two closed cells; every other edge is checked
+  /// exactly, which lets the lattice thread gaps narrower than a cell.
+  bool edgeFree(int i, int j, int di, int dj) {
+    const int a = i + di, b = j + dj;
+    if (!nodeFree(a, b)) return false;
+    if (std::abs(di) <= 1 && std::abs(dj) <= 1 && g.underFree(g.index(i, j)) &&
+        g.underFree(g.index(a, b))) {
+      return true;
+    }
+    return index.segmentFree(g.centre(i, j), g.centre(a, b));
+  }
+};
+
+/// A lattice node near p that p sees along an exactly free segment, or -1.
+std::int64_t attachCell(Lattice& lat, Vec2 p) {
+  const FreeSpaceGrid& g = lat.g;
   int pi, pj;
   g.cellOf(p, pi, pj);
-  if (g.underFree(g.index(pi, pj))) return static_cast<std::int64_t>(g.index(pi, pj));
   // Rings of growing radius, nearest centre first within a ring (deterministic order).
-  for (int ring = 1; ring <= 3; ++ring) {
+  for (int ring = 0; ring <= 3; ++ring) {
     std::int64_t best = -1;
     double best_d = std::numeric_limits<double>::infinity();
     for (int j = pj - ring; j <= pj + ring; ++j) {
       for (int i = pi - ring; i <= pi + ring; ++i) {
         if (std::max(std::abs(i - pi), std::abs(j - pj)) != ring) continue;
         if (i < 0 || j < 0 || i >= g.nx() || j >= g.ny()) continue;
-        const std::size_t c = g.index(i, j);
-        if (!g.underFree(c)) continue;
+        if (!lat.nodeFree(i, j)) continue;
         const double d = distance(p, g.centre(i, j));
-        if (d < best_d && index.segmentFree(p, g.centre(i, j))) {
+        if (d < best_d && lat.index.segmentFree(p, g.centre(i, j))) {
           best_d = d;
-          best = static_cast<std::int64_t>(c);
+          best = static_cast<std::int64_t>(g.index(i, j));
         }
       }
     }
@@ -234,29 +262,32 @@ std::int64_t attachCell(const FreeSpaceGrid& g, const CircleIndex& index, Vec2 p
   return -1;
 }
 
+/// 16-neighbourhood: 8 king moves and 8 knight moves (metric error <= 2.7 % instead of the
+/// 8 % of an 8-neighbourhood, which matters for picking the right homotopy class).
+constexpr int kMoves[16][2] = {{1, 0},  {-1, 0}, {0, 1},  {0, -1}, {1, 1},   {1, -1},
+                               {-1, 1}, {-1, -1}, {2, 1}, {1, 2},  {-1, 2},  {-2, 1},
+                               {-2, -1}, {-1, -2}, {1, -2}, {2, -1}};
+
 }  // namespace
 
 std::optional<Polyline> roadmapPath(const FreeSpaceGrid& grid, const CircleIndex& index,
                                     Vec2 start, Vec2 goal, const StopCondition& stop,
                                     StatusCode& stop_code) {
   stop_code = StatusCode::Ok;
-  const std::int64_t s = attachCell(grid, index, start);
-  const std::int64_t t = attachCell(grid, index, goal);
+  const std::size_t n = grid.cells();
+  Lattice lat{grid, index, std::vector<std::uint8_t>(n, kUnknown)};
+  const std::int64_t s = attachCell(lat, start);
+  const std::int64_t t = attachCell(lat, goal);
   if (s < 0 || t < 0) return std::nullopt;
   const int nx = grid.nx(), ny = grid.ny();
-  const double cw = grid.cellWidth(), ch = grid.cellHeight(), cd = std::hypot(cw, ch);
-  const int ti = static_cast<int>(t % nx), tj = static_cast<int>(t / nx);
-  auto heuristic = [&](int i, int j) {
-    const int a = std::abs(i - ti), b = std::abs(j - tj);
-    return a > b ? b * cd + (a - b) * cw : a * cd + (b - a) * ch;
-  };
-  const std::size_t n = grid.cells();
+  const double cw = grid.cellWidth(), ch = grid.cellHeight();
+  const Vec2 target = grid.centre(static_cast<int>(t % nx), static_cast<int>(t / nx));
+  auto heuristic = [&](int i, int j) { return distance(grid.centre(i, j), target); };
   std::vector<double> gcost(n, std::numeric_limits<double>::infinity());
   std::vector<std::int32_t> parent(n, -1);
   CellBits closed;
   closed.reset(n);
-  // Ties on f are broken toward the larger g (deeper nodes first): on a grid metric many
-  // paths tie and this keeps the search on one of them instead of flooding the band.
+  // Ties on f are broken toward the larger g (deeper nodes first), then by cell index.
   struct Entry {
     double f, g;
     std::uint32_t c;
@@ -270,6 +301,8 @@ std::optional<Polyline> roadmapPath(const FreeSpaceGrid& grid, const CircleIndex
   gcost[s] = 0.0;
   open.push({heuristic(static_cast<int>(s % nx), static_cast<int>(s / nx)), 0.0,
              static_cast<std::uint32_t>(s)});
+  double step_cost[16];
+  for (int k = 0; k < 16; ++k) step_cost[k] = std::hypot(kMoves[k][0] * cw, kMoves[k][1] * ch);
   std::size_t pops = 0;
   bool found = false;
   while (!open.empty()) {
@@ -286,25 +319,17 @@ std::optional<Polyline> roadmapPath(const FreeSpaceGrid& grid, const CircleIndex
       if (stop_code != StatusCode::Ok) return std::nullopt;
     }
     const int i = static_cast<int>(c % nx), j = static_cast<int>(c / nx);
-    auto freeAt = [&](int a, int b) {
-      return a >= 0 && b >= 0 && a < nx && b < ny && grid.underFree(grid.index(a, b));
-    };
-    for (int dj = -1; dj <= 1; ++dj) {
-      for (int di = -1; di <= 1; ++di) {
-        if (di == 0 && dj == 0) continue;
-        const int a = i + di, b = j + dj;
-        if (!freeAt(a, b)) continue;
-        if (di != 0 && dj != 0 && (!freeAt(i + di, j) || !freeAt(i, j + dj))) continue;
-        const std::size_t m = grid.index(a, b);
-        if (closed.test(m)) continue;
-        const double step = (di != 0 && dj != 0) ? cd : (di != 0 ? cw : ch);
-        const double ng = gcost[c] + step;
-        if (ng < gcost[m]) {
-          gcost[m] = ng;
-          parent[m] = static_cast<std::int32_t>(c);
-          open.push({ng + heuristic(a, b), ng, static_cast<std::uint32_t>(m)});
-        }
-      }
+    for (int k = 0; k < 16; ++k) {
+      const int a = i + kMoves[k][0], b = j + kMoves[k][1];
+      if (a < 0 || b < 0 || a >= nx || b >= ny) continue;
+      const std::size_t m = grid.index(a, b);
+      if (closed.test(m)) continue;
+      const double ng = gcost[c] + step_cost[k];
+      if (!(ng < gcost[m])) continue;
+      if (!lat.edgeFree(i, j, kMoves[k][0], kMoves[k][1])) continue;
+      gcost[m] = ng;
+      parent[m] = static_cast<std::int32_t>(c);
+      open.push({ng + heuristic(a, b), ng, static_cast<std::uint32_t>(m)});
     }
   }
   if (!found) return std::nullopt;

@@ -1,0 +1,47 @@
+#pragma once
+/// @file strategy_legs.hpp
+/// HPPM legs on local confined maps, run in parallel (private to the strategies).
+///
+/// One task per (leg, variant): the local map holds exactly the circles meeting the leg's
+/// region of interest, closed by the four superellipse walls of eqs. 15-16 just outside it
+/// (confiningWalls), with the repulsion rule's p_i (repulsion.hpp) scaled by the variant's
+/// factor; the tracker also keeps every point inside the region. Each task writes only its
+/// own slot, so the outcome does not depend on the executor's concurrency.
+
+#include <cstdint>
+#include <vector>
+
+#include "hppm/common/plan_result.hpp"
+#include "hppm/common/planner.hpp"
+#include "hppm/common/tracker.hpp"
+#include "strategy_circle_index.hpp"
+
+namespace hppm::common::detail {
+
+struct LegTask {
+  Vec2 a;                       ///< leg start (map frame, free)
+  Vec2 b;                       ///< leg goal (map frame, free, != a)
+  Bounds roi;                   ///< region of interest (map frame, inside the bounds)
+  double repulsion_scale = 1.0; ///< factor on the rule's |p_i| (1 = the rule)
+  std::uint32_t max_steps = 0;  ///< 0 = options.max_steps or the tracker's default
+};
+
+struct LegOutcome {
+  TrackResult track;            ///< points in the map frame
+  std::uint32_t obstacles = 0;  ///< circles of the local map
+  double time_ms = 0.0;
+  /// Ok track whose every chord CircleIndex verified exactly free.
+  bool usable() const { return track.status == StatusCode::Ok && exact; }
+  bool exact = false;
+};
+
+/// Runs every task on `executor` (one std::function per task) and returns the outcomes in
+/// task order.
+std::vector<LegOutcome> runLegs(const PreparedMap& map, const CircleIndex& index,
+                                const std::vector<LegTask>& tasks, const PlannerOptions& options,
+                                const StopCondition& stop, TaskExecutor& executor);
+
+/// The statistics record of one task.
+SubmapStats legStats(std::uint32_t id, const LegTask& task, const LegOutcome& outcome);
+
+}  // namespace hppm::common::detail

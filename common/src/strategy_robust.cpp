@@ -1,0 +1,215 @@
+// Robust strategy ("beyond the paper: complete and honest").
+//
+// 1. The straight segment A -> B, checked exactly: when free it is the optimum.
+// 2. Free-space grids at growing resolution (strategy_grid.hpp). At each level an exact
+//    lattice A* (roadmap); when it fails, the over-approximation flood fill: if start and goal
+//    lie in different over-approximated components they provably lie in different free
+//    components -> NoPath naming the circles of the separating chain. Neither -> refine.
+// 3. The roadmap path is shortened (shortcut + vertex relaxation, exact checks): the
+//    corridor. Its vertices are the auxiliary points; every leg between two of them is traced
+//    by HPPM on a local confined map, all legs in parallel. A leg whose curve fails (or fails
+//    the exact check) is replaced by its corridor segment, which is exactly free (reported in
+//    the submap statistics and failed_tracks).
+// 4. The assembled path is shortened again; the shorter of it and the corridor is returned
+//    after an exact check of every segment (plan() runs the independent validator last).
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <string>
+
+#include "prepared_map_data.hpp"
+#include "strategies.hpp"
+#include "strategy_aux.hpp"
+#include "strategy_circle_index.hpp"
+#include "strategy_grid.hpp"
+#include "strategy_legs.hpp"
+#include "strategy_shorten.hpp"
+#include "strategy_tuning.hpp"
+
+namespace hppm::common::detail {
+
+namespace st = strategy_tuning;
+
+namespace {
+
+int baseResolution(const ConfigSpace& space) {
+  const double L = std::max(space.bounds.width(), space.bounds.height());
+  if (space.circles.empty()) return st::kMinRoadmapCells;
+  std::vector<double> r;
+  r.reserve(space.circles.size());
+  for (const Circle& c : space.circles) r.push_back(c.r);
+  std::nth_element(r.begin(), r.begin() + static_cast<std::ptrdiff_t>(r.size() / 2), r.end());
+  const double median = r[r.size() / 2];
+  const double cells = L / (st::kCellsPerMedianRadius * median);
+  int n = st::kMinRoadmapCells;
+  while (n < st::kMaxRoadmapCells && n * std::sqrt(2.0) < cells) n *= 2;
+  return n;
+}
+
+bool exactlyFree(const CircleIndex& index, const Polyline& p) {
+  for (std::size_t k = 1; k < p.size(); ++k) {
+    if (!index.segmentFree(p[k - 1], p[k])) return false;
+  }
+  return p.size() >= 2;
+}
+
+}  // namespace
+
+PlanResult planRobust(const PreparedMap& map, const PlanRequest& request,
+                      const StopCondition& stop, TaskExecutor& executor) {
+  PlanResult res;
+  res.strategy = Strategy::Robust;
+  const ConfigSpace& space = map.space();
+  const double L = std::max(space.bounds.width(), space.bounds.height());
+  const Vec2 a = request.start, b = request.goal;
+  const CircleIndex index(space, st::kClearance * L);
+
+  // 1. Straight segment.
+  if (index.segmentFree(a, b)) {
+    res.status = StatusCode::Ok;
+    res.path = {a, b};
+    SubmapStats s;
+    s.start = a;
+    s.goal = b;
+    s.length = distance(a, b);
+    res.submaps.push_back(s);
+    return res;
+  }
+
+  // 2. Roadmap / separation proof, refining.
+  std::optional<Polyline> roadmap;
+  int level = baseResolution(space);
+  for (;; level *= 2) {
+    if (const StatusCode sc = stop.check(); sc != StatusCode::Ok) {
+      res.status = sc;
+      res.message = std::string("robust: ") + std::string(statusName(sc)) +
+                    " while building the roadmap at " + std::to_string(level) + " cells per side";
+      return res;
+    }
+    const FreeSpaceGrid grid(space, level, st::kClearance * L);
+    // On coarse grids the flood fill is far cheaper than the lattice search (bit tests, no
+    // exact checks), so an enclosed start or goal is answered before any search runs.
+    const bool proof_first = level <= st::kProofFirstCells;
+    if (proof_first) {
+      if (SeparationProof proof = proveSeparated(grid, space, index, a, b); proof.separated) {
+        res.status = StatusCode::NoPath;
+        res.message = std::move(proof.reason);
+        return res;
+      }
+    }
+    StatusCode sc = StatusCode::Ok;
+    roadmap = roadmapPath(grid, index, a, b, stop, sc);
+    if (sc != StatusCode::Ok) {
+      res.status = sc;
+      res.message = std::string("robust: ") + std::string(statusName(sc)) +
+                    " during the roadmap search at " + std::to_string(level) + " cells per side";
+      return res;
+    }
+    if (roadmap) break;
+    if (!proof_first) {
+      if (SeparationProof proof = proveSeparated(grid, space, index, a, b); proof.separated) {
+        res.status = StatusCode::NoPath;
+        res.message = std::move(proof.reason);
+        return res;
+      }
+    }
+    if (level >= st::kMaxRoadmapCells) {
+      res.status = StatusCode::Failed;
+      res.message = "robust: undecided at the finest resolution (" + std::to_string(level) +
+                    " cells per side): no roadmap path through the free cells and no separation "
+                    "proof; the free passage, if any, is narrower than the grid resolves";
+      return res;
+    }
+  }
+
+  // 3. HPPM legs between auxiliary points taken from the roadmap. The roadmap's vertices
+  //    are lattice nodes (cell centres, off the obstacles) and its edges are exactly free,
+  //    so a failed leg can always be subdivided at an intermediate roadmap vertex and, as a
+  //    last resort, replaced by its roadmap sub-polyline.
+  const Polyline& rm = *roadmap;
+  struct Piece {
+    std::size_t i, j;  // roadmap vertex indices, i < j
+    int depth;
+  };
+  std::vector<Piece> pending;
+  {
+    const double leg_len = st::kRobustLegLength * L;
+    std::size_t i = 0;
+    double acc = 0.0;
+    for (std::size_t k = 1; k < rm.size(); ++k) {
+      acc += distance(rm[k - 1], rm[k]);
+      if (acc >= leg_len || k + 1 == rm.size()) {
+        pending.push_back({i, k, 0});
+        i = k;
+        acc = 0.0;
+      }
+    }
+  }
+  std::vector<std::pair<std::size_t, Polyline>> pieces;  // (first roadmap index, curve)
+  std::uint32_t task_id = 0;
+  for (int round = 0; !pending.empty(); ++round) {
+    std::vector<LegTask> tasks;
+    for (const Piece& pc : pending) {
+      LegTask t;
+      t.a = rm[pc.i];
+      t.b = rm[pc.j];
+      const double margin = st::kLegMarginFactor * distance(t.a, t.b) + st::kLegMarginAbs * L;
+      t.roi = legRegion(t.a, t.b, margin, space.bounds);
+      t.max_steps = request.options.max_steps != 0 ? request.options.max_steps
+                                                   : st::kRobustLegMaxSteps;
+      tasks.push_back(t);
+    }
+    const std::vector<LegOutcome> legs =
+        runLegs(map, index, tasks, request.options, stop, executor);
+    std::vector<Piece> next;
+    const bool stopped = stop.check() != StatusCode::Ok;
+    for (std::size_t k = 0; k < legs.size(); ++k) {
+      const LegOutcome& o = legs[k];
+      const Piece& pc = pending[k];
+      res.steps += o.track.steps;
+      res.submaps.push_back(legStats(task_id++, tasks[k], o));
+      if (o.usable()) {
+        pieces.emplace_back(pc.i, o.track.points);
+        continue;
+      }
+      if (!stopped && pc.depth < st::kRobustMaxSubdivision && pc.j - pc.i >= 2) {
+        const std::size_t mid = pc.i + (pc.j - pc.i) / 2;
+        next.push_back({pc.i, mid, pc.depth + 1});
+        next.push_back({mid, pc.j, pc.depth + 1});
+        continue;
+      }
+      pieces.emplace_back(pc.i, Polyline(rm.begin() + static_cast<std::ptrdiff_t>(pc.i),
+                                         rm.begin() + static_cast<std::ptrdiff_t>(pc.j) + 1));
+      const std::string why = o.track.reason.empty() ? std::string(statusName(o.track.status))
+                                                     : o.track.reason;
+      res.failed_tracks.push_back(
+          {o.track.points,
+           o.track.status == StatusCode::Ok ? StatusCode::InvalidPath : o.track.status,
+           "leg " + std::to_string(task_id - 1) + ": HPPM " +
+               std::string(statusName(o.track.status)) + " (" + why +
+               "); the exactly verified roadmap segment is used instead"});
+    }
+    pending.swap(next);
+  }
+  std::sort(pieces.begin(), pieces.end(),
+            [](const auto& x, const auto& y) { return x.first < y.first; });
+  Polyline assembled{a};
+  for (const auto& [first, curve] : pieces) {
+    assembled.insert(assembled.end(), curve.begin() + 1, curve.end());
+  }
+  const Polyline corridor = shortenPath(rm, index, stop);
+
+  // 4. Final shortening; keep the shorter of it and the corridor (both exactly free).
+  Polyline final_path = shortenPath(assembled, index, stop);
+  if (!exactlyFree(index, final_path) ||
+      polylineLength(final_path) > polylineLength(corridor)) {
+    final_path = corridor;
+  }
+  final_path.front() = a;
+  final_path.back() = b;
+  res.status = StatusCode::Ok;
+  res.path = std::move(final_path);
+  return res;
+}
+
+}  // namespace hppm::common::detail

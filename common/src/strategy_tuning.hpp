@@ -1,0 +1,56 @@
+#pragma once
+/// @file strategy_tuning.hpp
+/// Tuning constants of the paper and robust strategies (private), each with its reason.
+/// Lengths are relative to the longer side L of the configuration-space bounds (scale-free).
+
+#include <cstdint>
+
+namespace hppm::common::detail::strategy_tuning {
+
+/// Safety margin added to every radius in the strategies' own exact checks, x L. Shortened
+/// paths touch obstacles up to this margin, so a validator comparing with different rounding
+/// still sees them strictly outside; 1e-9 L costs nothing measurable in length.
+inline constexpr double kClearance = 1e-9;
+
+// --- Robust: roadmap ------------------------------------------------------------------
+/// The first roadmap resolution has about L / (kCellsPerRadius-scaled median radius) cells
+/// per side, rounded to a power of two: cells about one median radius wide resolve the
+/// typical gap between obstacles (the lattice's exact edges thread narrower ones).
+inline constexpr double kCellsPerMedianRadius = 1.0;
+inline constexpr int kMinRoadmapCells = 64;
+/// Finest resolution (cells per side). 2048^2 cells need ~55 MB of per-query arrays.
+inline constexpr int kMaxRoadmapCells = 2048;
+/// Up to this resolution the no_path flood fill runs before the roadmap search (it costs
+/// < 1 ms there); on finer grids only after the search failed.
+inline constexpr int kProofFirstCells = 256;
+
+// --- Robust: HPPM legs along the corridor -------------------------------------------------
+/// Auxiliary points are roadmap vertices about kRobustLegLength L apart along the roadmap:
+/// short legs have small local maps (cheap field) and rarely need subdivision.
+inline constexpr double kRobustLegLength = 0.1;
+/// Region-of-interest margin of a leg: kLegMarginFactor |leg| + kLegMarginAbs L.
+inline constexpr double kLegMarginFactor = 0.3;
+inline constexpr double kLegMarginAbs = 0.01;
+/// Step limit of one leg: a leg of 0.1 L needs a few dozen steps; a curve that needs far
+/// more is wandering, and the leg is subdivided instead.
+inline constexpr std::uint32_t kRobustLegMaxSteps = 600;
+/// A failed leg is split at its middle roadmap vertex at most this many times; then the
+/// roadmap sub-polyline (exactly free) is used for it.
+inline constexpr int kRobustMaxSubdivision = 2;
+
+// --- Paper (section V) ------------------------------------------------------------------
+/// Auxiliary points: one seed per kPaperSeedSpacing L of the direct path, clamped to
+/// [kPaperMinAux, kPaperMaxAux] (the paper used 4-5 points for (0,0)->(1,1)).
+inline constexpr double kPaperSeedSpacing = 0.25;
+inline constexpr int kPaperMinAux = 2;
+inline constexpr int kPaperMaxAux = 8;
+/// Region of interest of a leg: kPaperMarginFactor |leg| + kPaperMarginAbs L on each side.
+inline constexpr double kPaperMarginFactor = 0.35;
+inline constexpr double kPaperMarginAbs = 0.02;
+/// Repulsion variants per leg (factors on the rule's |p_i|): the rule, weaker, stronger
+/// (the paper traces several auxiliary paths per segment with different repulsions).
+inline constexpr double kPaperRepulsionScales[] = {1.0, 0.35, 2.8};
+/// Step limit of one paper leg variant.
+inline constexpr std::uint32_t kPaperLegMaxSteps = 20000;
+
+}  // namespace hppm::common::detail::strategy_tuning
