@@ -42,7 +42,7 @@ add_test(NAME bench_scenarios_smoke
 set_tests_properties(bench_scenarios_smoke PROPERTIES
   LABELS integration
   TIMEOUT 300
-  ENVIRONMENT "HPPM_BENCH_QUERIES=1;HPPM_BENCH_BUDGETS=0.01;HPPM_BENCH_ROUNDS=1;HPPM_BENCH_RRTCONNECT_TIMEOUT=0.2;HPPM_BENCH_DEADLINE_MS=5000")
+  ENVIRONMENT "HPPM_BENCH_QUERIES=1;HPPM_BENCH_BUDGETS=0.01;HPPM_BENCH_ROUNDS=1;HPPM_BENCH_RRTCONNECT_TIMEOUT=0.2;HPPM_BENCH_TENX_CAP=0.05;HPPM_BENCH_DEADLINE_MS=3000")
 # The benchmark's exact collision checker decides path validity: unit-test it.
 if(HPPM_BUILD_TESTS)
   hppm_add_test(NAME test_bench_exact_checker LABEL unit

@@ -262,7 +262,7 @@ void benchOmplBudget(benchmark::State& state, std::size_t fi, OmplPlanner planne
   double budget = budget_s;
   if (budget_s < 0.0) {
     const double ref_ms = hppmReferenceMs(fi);
-    budget = std::max(g_config.ten_x_factor * ref_ms / 1000.0, 1e-4);
+    budget = std::clamp(g_config.ten_x_factor * ref_ms / 1000.0, 1e-4, g_config.ten_x_cap_s);
     std::ostringstream label;
     label.precision(3);
     label << omplPlannerName(planner) << " 10x hppm (" << budget * 1000.0 << " ms)";
@@ -338,7 +338,7 @@ std::string configText() {
     for (std::size_t i = 0; i < g_config.budgets_s.size(); ++i) {
       o << (i ? "," : "") << g_config.budgets_s[i];
     }
-    o << " s + 10x hppm, RRTConnect cap=" << g_config.rrtconnect_timeout_s
+    o << " s + 10x hppm (cap " << g_config.ten_x_cap_s << " s), RRTConnect cap=" << g_config.rrtconnect_timeout_s
       << " s, OMPL threads=" << g_config.ompl_threads << " (PRM* 1), seed=" << kOmplSeed;
   }
 #endif
@@ -413,6 +413,13 @@ void registerAll() {
   }
 }
 
+std::string ratioText(const std::optional<double>& r) {
+  if (!r) return "–";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.4f", *r);
+  return buf;
+}
+
 /// The comparison the issue asks for, per family: hppm (robust, 2 threads) against
 /// RRTConnect's first path and against the length RRT*, BIT* and PRM* reach in 10x its time.
 std::string comparisonReport(const std::vector<RowResult>& rows) {
@@ -452,9 +459,8 @@ std::string comparisonReport(const std::vector<RowResult>& rows) {
                       "- %s: hppm robust median len/opt %s vs %s %s (solved %zu/%zu); hppm "
                       "shorter on %zu/%zu queries both solved\n",
                       f.name.c_str(),
-                      hs.median_ratio ? std::to_string(*hs.median_ratio).c_str() : "–",
-                      r.planner.c_str(),
-                      os.median_ratio ? std::to_string(*os.median_ratio).c_str() : "–",
+                      ratioText(hs.median_ratio).c_str(), r.planner.c_str(),
+                      ratioText(os.median_ratio).c_str(),
                       os.solved, os.solvable, hppm_better, both);
       }
       md << buf;

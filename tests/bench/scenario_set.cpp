@@ -1,5 +1,6 @@
 #include "scenario_set.hpp"
 
+#include <algorithm>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
@@ -132,6 +133,9 @@ BenchConfig readBenchConfig(const std::string& default_maps_dir) {
   }
   if (const char* v = env("HPPM_BENCH_RRTCONNECT_TIMEOUT")) {
     c.rrtconnect_timeout_s = parseDouble("HPPM_BENCH_RRTCONNECT_TIMEOUT", v);
+  }
+  if (const char* v = env("HPPM_BENCH_TENX_CAP")) {
+    c.ten_x_cap_s = std::max(1e-4, parseDouble("HPPM_BENCH_TENX_CAP", v));
   }
   if (const char* v = env("HPPM_BENCH_OMPL_THREADS")) {
     c.ompl_threads = std::max(1u, static_cast<unsigned>(parseDouble("HPPM_BENCH_OMPL_THREADS", v)));

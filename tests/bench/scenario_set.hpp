@@ -40,6 +40,7 @@ struct BenchConfig {
   unsigned ompl_threads = 2;            ///< HPPM_BENCH_OMPL_THREADS: budgeted solves at once
   bool run_ompl = true;                 ///< HPPM_BENCH_OMPL=0 skips every OMPL row
   double ten_x_factor = 10.0;           ///< the "10x hppm's time" comparison factor
+  double ten_x_cap_s = 10.0;            ///< HPPM_BENCH_TENX_CAP: upper bound of that budget
   std::string markdown_path;            ///< HPPM_BENCH_MARKDOWN: also write the table here
 };
 
