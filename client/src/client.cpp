@@ -6,7 +6,6 @@
 #include <map>
 #include <mutex>
 #include <optional>
-#include <set>
 #include <thread>
 #include <unordered_map>
 #include <utility>
@@ -100,7 +99,7 @@ struct Client::Impl {
   std::uint64_t generation = 0;
   std::optional<dds::ServerStatusMsg> status;
   std::uint64_t status_publisher = 0;
-  std::set<std::uint64_t> seen_publishers;
+  std::uint64_t connected_publisher = 0;  // status writer of the server we are connected to
   std::unordered_map<std::uint64_t, Pending> pending;
   std::unordered_map<std::uint64_t, std::optional<dds::MapUploadAckMsg>> acks;
 
@@ -228,15 +227,19 @@ struct Client::Impl {
     {
       std::lock_guard lock(mutex);
       const bool was_alive = alive;
-      bool restarted = false;
-      if (status && status_publisher != 0 && !seen_publishers.count(status_publisher)) {
-        // A status writer not seen before: a new server process.
-        restarted = !seen_publishers.empty();
-        seen_publishers.insert(status_publisher);
-      }
+      // A status from another writer than the one we connected with: a new server process
+      // (the old one may not even be detected dead yet).
+      const bool restarted =
+          was_alive && status && connected_publisher != 0 && status_publisher != connected_publisher;
       const bool now_alive = status.has_value() && writers_alive && matched;
       if (restarted) why = "server restarted before replying";
-      if (was_alive && !now_alive) why = "server lost (liveliness expired) before replying";
+      if (was_alive && !now_alive) {
+        why = "server lost (liveliness expired) before replying";
+        // Require a fresh status sample from whichever server comes next.
+        status.reset();
+        status_publisher = 0;
+        connected_publisher = 0;
+      }
       if (why != nullptr) {
         for (auto it = pending.begin(); it != pending.end();) {
           if (it->second.sent) {
@@ -249,6 +252,7 @@ struct Client::Impl {
       }
       if (now_alive && (!was_alive || restarted)) {
         ++generation;
+        connected_publisher = status_publisher;
         for (auto& [seq, p] : pending) {
           if (!p.sent) {
             p.sent = true;
