@@ -469,6 +469,70 @@ std::string comparisonReport(const std::vector<RowResult>& rows) {
   return md.str();
 }
 
+/// The issue's targets (#4 section 4) checked against hppm robust (2 threads), the default.
+std::string targetsReport(const std::vector<RowResult>& rows) {
+  std::ostringstream md;
+  auto line = [&](bool met, const std::string& what) {
+    md << "- " << (met ? "met" : "**MISSED**") << ": " << what << "\n";
+  };
+  char buf[512];
+  for (const Family& f : g_families) {
+    const auto hppm = g_store.find(f.name, hppmLabel(Strategy::Robust, 2));
+    if (!hppm) continue;
+    const RowSummary s = summarize(*hppm);
+    std::snprintf(buf, sizeof buf, "%s: %zu/%zu paths valid", f.name.c_str(), s.valid,
+                  s.ok_total);
+    line(s.valid == s.ok_total, buf);
+    if (s.solvable > 0) {
+      const double rate = static_cast<double>(s.solved) / static_cast<double>(s.solvable);
+      std::snprintf(buf, sizeof buf, "%s: success %.1f %% >= 99 %% (%zu/%zu)", f.name.c_str(),
+                    100.0 * rate, s.solved, s.solvable);
+      line(rate >= 0.99, buf);
+      std::snprintf(buf, sizeof buf, "%s: median len/opt %s <= 1.05", f.name.c_str(),
+                    ratioText(s.median_ratio).c_str());
+      line(s.median_ratio && *s.median_ratio <= 1.05, buf);
+    }
+    if (s.unsolvable > 0 || s.no_path_wrong > 0) {
+      std::snprintf(buf, sizeof buf,
+                    "%s: %zu/%zu unsolvable answered no_path, worst %.3f ms <= 10 ms; %zu "
+                    "solvable answered no_path",
+                    f.name.c_str(), s.no_path_correct, s.unsolvable, s.no_path_worst_ms,
+                    s.no_path_wrong);
+      line(s.no_path_correct == s.unsolvable && s.no_path_worst_ms <= 10.0 &&
+               s.no_path_wrong == 0,
+           buf);
+    }
+    const double limit_ms = f.name.rfind("paper-2000", 0) == 0    ? 5.0
+                            : f.name.rfind("scale-20000", 0) == 0 ? 50.0
+                                                                  : 0.0;
+    if (limit_ms > 0.0) {
+      std::snprintf(buf, sizeof buf, "%s: median time %.3f ms <= %.0f ms", f.name.c_str(),
+                    s.median_ms, limit_ms);
+      line(s.median_ms <= limit_ms, buf);
+    }
+    for (const RowResult& r : rows) {
+      if (r.family != f.name || s.solvable == 0) continue;
+      const RowSummary os = summarize(r);
+      if (r.planner == "RRTConnect (first path)") {
+        std::snprintf(buf, sizeof buf, "%s: faster than RRTConnect to a first path (median %.3f "
+                      "vs %.3f ms over the solvable queries)",
+                      f.name.c_str(), s.median_solvable_ms, os.median_solvable_ms);
+        line(s.median_solvable_ms < os.median_solvable_ms, buf);
+      } else if (r.planner.find("10x hppm") != std::string::npos) {
+        // A planner that solved nothing reached no length: hppm is shorter if it solved any.
+        const bool shorter = s.median_ratio &&
+                             (!os.median_ratio || *s.median_ratio < *os.median_ratio);
+        std::snprintf(buf, sizeof buf, "%s: shorter than %s (median len/opt %s vs %s, it "
+                      "solved %zu/%zu)",
+                      f.name.c_str(), r.planner.c_str(), ratioText(s.median_ratio).c_str(),
+                      ratioText(os.median_ratio).c_str(), os.solved, os.solvable);
+        line(shorter, buf);
+      }
+    }
+  }
+  return md.str();
+}
+
 }  // namespace
 }  // namespace hppm::bench
 
@@ -518,6 +582,11 @@ int main(int argc, char** argv) {
   std::string report = markdownReport(rows, header.str());
   const std::string cmp = comparisonReport(rows);
   if (!cmp.empty()) report += "\nhppm against OMPL:\n\n" + cmp;
+  const std::string targets = targetsReport(rows);
+  if (!targets.empty()) {
+    report += "\nIssue #4 targets, hppm robust (2 thr) (times depend on machine load):\n\n" +
+              targets;
+  }
   std::cout << report << std::flush;
   if (!g_config.markdown_path.empty()) {
     std::ofstream out(g_config.markdown_path);
