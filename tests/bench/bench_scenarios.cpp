@@ -123,22 +123,29 @@ void benchHppm(benchmark::State& state, std::size_t fi, Strategy strategy, unsig
   std::vector<PlanResult> first(n);
   std::vector<bool> deterministic(n, true);
   std::size_t i = 0;
+  // One benchmark iteration per query. Its time is the median of up to `rounds` calls; a query
+  // is repeated only while its calls so far took less than kRepeatBelowMs in total, so slow or
+  // failing queries do not multiply the run time.
+  constexpr double kRepeatBelowMs = 200.0;
   for (auto _ : state) {
-    const std::size_t q = i % n;
-    const bool first_round = i < n;
-    ++i;
+    const std::size_t q = i++ % n;
     const PlanRequest request{f.queries[q].start, f.queries[q].goal, options};
-    const auto stop = common::StopCondition::after(deadline);
-    const auto t0 = Clock::now();
-    PlanResult r = common::plan(prepared, request, stop, pool);
-    const auto t1 = Clock::now();
-    state.SetIterationTime(std::chrono::duration<double>(t1 - t0).count());
-    times[q].push_back(elapsedMs(t0, t1));
-    if (first_round) {
-      first[q] = std::move(r);
-    } else if (r.status != first[q].status || !(r.path == first[q].path)) {
-      deterministic[q] = false;
+    double spent_ms = 0.0;
+    for (unsigned round = 0; round < g_config.rounds && (round == 0 || spent_ms < kRepeatBelowMs);
+         ++round) {
+      const auto stop = common::StopCondition::after(deadline);
+      const auto t0 = Clock::now();
+      PlanResult r = common::plan(prepared, request, stop, pool);
+      const double t_ms = elapsedMs(t0, Clock::now());
+      spent_ms += t_ms;
+      times[q].push_back(t_ms);
+      if (round == 0) {
+        first[q] = std::move(r);
+      } else if (r.status != first[q].status || !(r.path == first[q].path)) {
+        deterministic[q] = false;
+      }
     }
+    state.SetIterationTime(median(times[q]) / 1000.0);
   }
 
   RowResult row;
@@ -373,7 +380,7 @@ void registerAll() {
                                  std::string(common::strategyName(s)) +
                                  "/threads:" + std::to_string(threads);
         benchmark::RegisterBenchmark(name.c_str(), benchHppm, fi, s, threads)
-            ->Iterations(n * g_config.rounds)
+            ->Iterations(n)
             ->UseManualTime()
             ->Unit(benchmark::kMillisecond)
             ->ComputeStatistics("max", maxOf);

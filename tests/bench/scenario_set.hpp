@@ -34,8 +34,8 @@ struct BenchConfig {
   std::vector<std::string> families;    ///< HPPM_BENCH_FAMILIES (comma list; default: all five)
   std::size_t max_queries = 0;          ///< HPPM_BENCH_QUERIES (0 = all)
   std::vector<double> budgets_s;        ///< HPPM_BENCH_BUDGETS (default 0.05,1)
-  unsigned rounds = 3;                  ///< HPPM_BENCH_ROUNDS: hppm repetitions per query
-  double hppm_deadline_ms = 10000.0;    ///< HPPM_BENCH_DEADLINE_MS: per-request deadline
+  unsigned rounds = 5;                  ///< HPPM_BENCH_ROUNDS: max hppm calls per query
+  double hppm_deadline_ms = 5000.0;     ///< HPPM_BENCH_DEADLINE_MS (hppmd's default)
   double rrtconnect_timeout_s = 2.0;    ///< HPPM_BENCH_RRTCONNECT_TIMEOUT: first-path cap
   unsigned ompl_threads = 2;            ///< HPPM_BENCH_OMPL_THREADS: budgeted solves at once
   bool run_ompl = true;                 ///< HPPM_BENCH_OMPL=0 skips every OMPL row
