@@ -8,9 +8,12 @@ add_executable(hppm_cli
   plan_local.cpp
   plan_report.cpp
   plan_remote.cpp
+  remote_support.cpp
+  status_command.cpp
+  maps_command.cpp
 )
 set_target_properties(hppm_cli PROPERTIES OUTPUT_NAME hppm)
 target_compile_definitions(hppm_cli PRIVATE HPPM_VERSION="${PROJECT_VERSION}")
 target_include_directories(hppm_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(hppm_cli PRIVATE hppm::common hppm_warnings)
+target_link_libraries(hppm_cli PRIVATE hppm::client hppm::common hppm_warnings)
 install(TARGETS hppm_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -34,5 +34,7 @@ struct Command {
 const std::vector<Command>& commands();
 
 const Command& planCommand();
+const Command& statusCommand();  // remote (client work): status_command.cpp
+const Command& mapsCommand();    // remote (client work): maps_command.cpp
 
 }  // namespace hppm::cli

@@ -5,6 +5,8 @@ namespace hppm::cli {
 const std::vector<Command>& commands() {
   static const std::vector<Command> list = {
       planCommand(),
+      mapsCommand(),
+      statusCommand(),
   };
   return list;
 }
