@@ -36,8 +36,11 @@ struct AuxPoint {
 /// DT toward the goal by the circle's radius. Points that leave the segment, stay blocked
 /// after the iteration limit, or fall within `min_gap` (fraction of |AB|) of an end point or
 /// of a previous point are dropped. Sorted by t; deterministic.
+/// FS is evaluated on the circles grown by (1 + grow), so the point keeps a clearance of
+/// grow * r from the circle it left (an HPPM leg cannot start on a rim, where W is
+/// unbounded); when that fails for a seed, it is retried with grow = 0.
 std::vector<AuxPoint> auxPointsNewton(const CircleIndex& index, Vec2 a, Vec2 b, int count,
-                                      double min_gap = 0.02);
+                                      double min_gap = 0.02, double grow = 0.5);
 
 /// A leg's region of interest: the bounding box of [a, b] grown by `margin` on each side,
 /// clipped to `clip`.

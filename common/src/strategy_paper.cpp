@@ -42,16 +42,17 @@ PlanResult planPaper(const PreparedMap& map, const PlanRequest& request,
   for (const AuxPoint& ap : auxPointsNewton(index, a, b, seeds)) waypoints.push_back(ap.p);
   waypoints.push_back(b);
 
-  constexpr std::size_t kVariants = std::size(st::kPaperRepulsionScales);
+  constexpr std::size_t kVariants = std::size(st::kPaperVariants);
   std::vector<LegTask> tasks;
   for (std::size_t k = 1; k < waypoints.size(); ++k) {
     for (std::size_t v = 0; v < kVariants; ++v) {
       LegTask t;
       t.a = waypoints[k - 1];
       t.b = waypoints[k];
-      const double margin = st::kPaperMarginFactor * distance(t.a, t.b) + st::kPaperMarginAbs * L;
+      const st::PaperVariant& var = st::kPaperVariants[v];
+      const double margin = var.margin_factor * distance(t.a, t.b) + st::kPaperMarginAbs * L;
       t.roi = legRegion(t.a, t.b, margin, space.bounds);
-      t.repulsion_scale = st::kPaperRepulsionScales[v];
+      t.repulsion_scale = var.repulsion_scale;
       t.max_steps = request.options.max_steps != 0 ? request.options.max_steps
                                                    : st::kPaperLegMaxSteps;
       tasks.push_back(t);
@@ -81,7 +82,7 @@ PlanResult planPaper(const PreparedMap& map, const PlanRequest& request,
       if (const StatusCode sc = stop.check(); sc != StatusCode::Ok) res.status = sc;
       res.message = "paper: segment " + std::to_string(s) + " of " + std::to_string(segments) +
                     " failed in all " + std::to_string(kVariants) +
-                    " repulsion variants; first: " + std::string(statusName(o.track.status)) +
+                    " variants (repulsion x region); first: " + std::string(statusName(o.track.status)) +
                     (o.track.reason.empty() ? std::string() : ": " + o.track.reason);
       for (std::size_t v = 0; v < kVariants; ++v) {
         const LegOutcome& f = out[s * kVariants + v];

@@ -44,12 +44,18 @@ inline constexpr int kRobustMaxSubdivision = 2;
 inline constexpr double kPaperSeedSpacing = 0.25;
 inline constexpr int kPaperMinAux = 2;
 inline constexpr int kPaperMaxAux = 8;
-/// Region of interest of a leg: kPaperMarginFactor |leg| + kPaperMarginAbs L on each side.
-inline constexpr double kPaperMarginFactor = 0.35;
+/// Variants per segment (the paper traces several auxiliary paths per segment with
+/// different repulsions): a factor on the rule's |p_i| and the region-of-interest margin
+/// (margin_factor |leg| + kPaperMarginAbs L on each side). A tight region makes a small,
+/// fast local map; a wider one lets the curve round a larger cluster; a stronger repulsion
+/// keeps more clearance, a weaker one hugs the direct line.
+struct PaperVariant {
+  double repulsion_scale;
+  double margin_factor;
+};
+inline constexpr PaperVariant kPaperVariants[] = {
+    {1.0, 0.35}, {1.0, 1.0}, {0.35, 0.6}, {2.8, 0.6}};
 inline constexpr double kPaperMarginAbs = 0.02;
-/// Repulsion variants per leg (factors on the rule's |p_i|): the rule, weaker, stronger
-/// (the paper traces several auxiliary paths per segment with different repulsions).
-inline constexpr double kPaperRepulsionScales[] = {1.0, 0.35, 2.8};
 /// Step limit of one paper leg variant.
 inline constexpr std::uint32_t kPaperLegMaxSteps = 20000;
 

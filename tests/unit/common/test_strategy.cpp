@@ -1,0 +1,399 @@
+// Unit tests of the paper and robust strategies and their parts (grids, no_path proof,
+// auxiliary points, local confined maps, shortening), through plan() and the private headers.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <numbers>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "hppm/common/map_io.hpp"
+#include "hppm/common/path_validator.hpp"
+#include "hppm/common/planner.hpp"
+#include "hppm/common/worker_pool.hpp"
+#include "strategy_aux.hpp"
+#include "strategy_circle_index.hpp"
+#include "strategy_grid.hpp"
+#include "strategy_legs.hpp"
+#include "strategy_shorten.hpp"
+
+namespace hppm::common {
+namespace {
+
+using detail::CircleIndex;
+
+struct Family {
+  std::shared_ptr<const PreparedMap> map;
+  QuerySet queries;
+  std::vector<double> optimum;  // < 0: no_path
+};
+
+const Family& family(const std::string& name) {
+  static std::map<std::string, Family> cache;
+  auto it = cache.find(name);
+  if (it != cache.end()) return it->second;
+  const std::string dir = std::string(HPPM_TEST_DATA_DIR) + "/maps/";
+  Family f;
+  auto m = loadMapFile(dir + name + ".map.json");
+  EXPECT_TRUE(m.isOk()) << m.status().toString();
+  auto pm = PreparedMap::build(m.value());
+  EXPECT_TRUE(pm.isOk()) << pm.status().toString();
+  f.map = pm.value();
+  auto q = loadQueriesFile(dir + name + ".queries.json");
+  EXPECT_TRUE(q.isOk()) << q.status().toString();
+  f.queries = q.value();
+  std::ifstream in(dir + name + ".optimal.json");
+  const nlohmann::json opt = nlohmann::json::parse(in);
+  for (const auto& e : opt.at("queries")) {
+    f.optimum.push_back(e.at("status") == "ok" ? e.at("length").get<double>() : -1.0);
+  }
+  EXPECT_EQ(f.optimum.size(), f.queries.queries.size());
+  return cache.emplace(name, std::move(f)).first->second;
+}
+
+PlanResult planWith(const Family& f, std::size_t q, Strategy s, TaskExecutor& ex,
+                    const StopCondition& stop = {}) {
+  PlanRequest req{f.queries.queries[q].start, f.queries.queries[q].goal, {}};
+  req.options.strategy = s;
+  return plan(*f.map, req, stop, ex);
+}
+
+// ------------------------------------------------------------------------------------
+// no_path proof
+
+TEST(RobustStrategy, EnclosedUnsolvableQueriesAreProvedNoPathWithTheChain) {
+  const Family& f = family("enclosed-s1");
+  InlineExecutor ex;
+  for (std::size_t q = 0; q < 2; ++q) {
+    ASSERT_LT(f.optimum[q], 0.0);
+    const PlanResult r = planWith(f, q, Strategy::Robust, ex);
+    EXPECT_EQ(r.status, StatusCode::NoPath) << "query " << q << ": " << r.message;
+    EXPECT_TRUE(r.path.empty());
+    EXPECT_NE(r.message.find("overlapping circles (ids "), std::string::npos) << r.message;
+    EXPECT_EQ(r.strategy, Strategy::Robust);
+  }
+  // Query 0: the goal (1, 1) is cut off by a quarter ring closed against top and right.
+  const PlanResult r0 = planWith(f, 0, Strategy::Robust, ex);
+  EXPECT_NE(r0.message.find("top"), std::string::npos) << r0.message;
+  EXPECT_NE(r0.message.find("right"), std::string::npos) << r0.message;
+  // Query 1: the goal lies inside a full ring.
+  const PlanResult r1 = planWith(f, 1, Strategy::Robust, ex);
+  EXPECT_NE(r1.message.find("closed ring"), std::string::npos) << r1.message;
+}
+
+TEST(RobustStrategy, NamedChainCirclesReallyCoverTheFrontier) {
+  // The ids named in the reason must be circles of the map that lie near the goal's ring.
+  const Family& f = family("enclosed-s1");
+  InlineExecutor ex;
+  const PlanResult r = planWith(f, 1, Strategy::Robust, ex);
+  ASSERT_EQ(r.status, StatusCode::NoPath);
+  const std::size_t open = r.message.find("(ids ");
+  ASSERT_NE(open, std::string::npos);
+  std::string ids = r.message.substr(open + 5, r.message.find(')', open) - open - 5);
+  const Vec2 goal = f.queries.queries[1].goal;
+  std::size_t pos = 0, count = 0;
+  while (pos < ids.size() && std::isdigit(static_cast<unsigned char>(ids[pos]))) {
+    std::size_t used = 0;
+    const unsigned long id = std::stoul(ids.substr(pos), &used);
+    ASSERT_LT(id, f.map->space().circles.size());
+    const Circle& c = f.map->space().circles[id];
+    EXPECT_LT(distance({c.x, c.y}, goal), 0.3) << "circle " << id << " is far from the ring";
+    ++count;
+    pos += used;
+    while (pos < ids.size() && (ids[pos] == ',' || ids[pos] == ' ')) ++pos;
+  }
+  EXPECT_GE(count, 3u);
+}
+
+TEST(RobustStrategy, NoSolvableQueryIsAnsweredNoPath) {
+  const Family& f = family("enclosed-s1");
+  InlineExecutor ex;
+  for (std::size_t q = 2; q < f.queries.queries.size(); ++q) {
+    ASSERT_GT(f.optimum[q], 0.0);
+    const PlanResult r = planWith(f, q, Strategy::Robust, ex);
+    EXPECT_NE(r.status, StatusCode::NoPath) << "query " << q << ": " << r.message;
+    EXPECT_EQ(r.status, StatusCode::Ok) << "query " << q << ": " << r.message;
+  }
+}
+
+TEST(FreeSpaceGrid, OverApproximationNeverSeparatesConnectedPoints) {
+  // Two overlapping circles and a gap: points on both sides stay connected at any level.
+  ConfigSpace space{{{0.0, 0.0}, {1.0, 1.0}}, {{0.5, 0.3, 0.2}, {0.5, 0.75, 0.2}}};
+  CircleIndex index(space, 0.0);
+  for (int n : {8, 16, 64, 256}) {
+    detail::FreeSpaceGrid g(space, n, 0.0);
+    EXPECT_FALSE(detail::proveSeparated(g, space, index, {0.1, 0.5}, {0.9, 0.5}).separated)
+        << "level " << n;
+  }
+  // A full ring around the goal separates it.
+  ConfigSpace ring{{{0.0, 0.0}, {1.0, 1.0}}, {}};
+  for (int k = 0; k < 40; ++k) {
+    const double t = 2.0 * std::numbers::pi * k / 40;
+    ring.circles.push_back({0.5 + 0.2 * std::cos(t), 0.5 + 0.2 * std::sin(t), 0.03});
+  }
+  CircleIndex ri(ring, 0.0);
+  bool proved = false;
+  for (int n = 16; n <= 512 && !proved; n *= 2) {
+    detail::FreeSpaceGrid g(ring, n, 0.0);
+    proved = detail::proveSeparated(g, ring, ri, {0.05, 0.05}, {0.5, 0.5}).separated;
+  }
+  EXPECT_TRUE(proved);
+}
+
+// ------------------------------------------------------------------------------------
+// Every family: valid paths within a generous factor of the optimum (quality regression
+// guard, not a speed test).
+
+void checkFamily(const std::string& name, Strategy s, double factor, double min_success) {
+  const Family& f = family(name);
+  WorkerPool pool(2);
+  std::size_t solvable = 0, ok = 0;
+  for (std::size_t q = 0; q < f.queries.queries.size(); ++q) {
+    const PlanResult r = planWith(f, q, s, pool);
+    if (f.optimum[q] < 0.0) continue;
+    ++solvable;
+    if (r.status != StatusCode::Ok) {
+      ADD_FAILURE() << name << " query " << q << ": " << statusName(r.status) << " "
+                    << r.message;
+      continue;
+    }
+    ++ok;
+    const Query& qq = f.queries.queries[q];
+    EXPECT_TRUE(validatePath(f.map->space(), r.path, qq.start, qq.goal).isOk()) << name << q;
+    EXPECT_GE(r.length, f.optimum[q] * (1.0 - 1e-9)) << name << " query " << q;
+    EXPECT_LE(r.length, factor * f.optimum[q]) << name << " query " << q;
+    EXPECT_EQ(r.strategy, s);
+  }
+  EXPECT_GE(static_cast<double>(ok), min_success * static_cast<double>(solvable)) << name;
+}
+
+TEST(RobustStrategy, Paper200) { checkFamily("paper-200-s1", Strategy::Robust, 1.2, 1.0); }
+TEST(RobustStrategy, Paper2000) { checkFamily("paper-2000-s1", Strategy::Robust, 1.2, 1.0); }
+TEST(RobustStrategy, Scale20000) { checkFamily("scale-20000-s1", Strategy::Robust, 1.2, 1.0); }
+TEST(RobustStrategy, Narrow) { checkFamily("narrow-s1", Strategy::Robust, 1.2, 1.0); }
+TEST(RobustStrategy, EnclosedSolvable) {
+  checkFamily("enclosed-s1", Strategy::Robust, 1.2, 1.0);
+}
+
+TEST(RobustStrategy, IsTheDefault) {
+  EXPECT_EQ(PlannerOptions{}.strategy, Strategy::Robust);
+}
+
+TEST(RobustStrategy, StraightSegmentWhenFree) {
+  Map m;
+  m.bounds = {{0.0, 0.0}, {1.0, 1.0}};
+  m.circles = {{0.5, 0.9, 0.05}};
+  auto pm = PreparedMap::build(m);
+  ASSERT_TRUE(pm.isOk());
+  InlineExecutor ex;
+  const PlanResult r = plan(*pm.value(), {{0.1, 0.1}, {0.9, 0.2}, {}}, {}, ex);
+  ASSERT_EQ(r.status, StatusCode::Ok) << r.message;
+  ASSERT_EQ(r.path.size(), 2u);
+  EXPECT_DOUBLE_EQ(r.length, distance({0.1, 0.1}, {0.9, 0.2}));
+}
+
+TEST(PaperStrategy, SolvesTheMainDiagonalOfPaper200And2000) {
+  for (const char* name : {"paper-200-s1", "paper-2000-s1"}) {
+    const Family& f = family(name);
+    WorkerPool pool(2);
+    const PlanResult r = planWith(f, 0, Strategy::Paper, pool);
+    ASSERT_EQ(r.status, StatusCode::Ok) << name << ": " << r.message;
+    EXPECT_EQ(r.strategy, Strategy::Paper);
+    const Query& q = f.queries.queries[0];
+    EXPECT_TRUE(validatePath(f.map->space(), r.path, q.start, q.goal).isOk());
+    EXPECT_LE(r.length, 2.0 * f.optimum[0]);
+    EXPECT_GT(r.steps, 0u);
+    // One submap per (segment, variant); segments >= 3 (at least two auxiliary points).
+    EXPECT_GE(r.submaps.size(), 3u * 4u);
+    for (const SubmapStats& s : r.submaps) {
+      EXPECT_LT(s.obstacles, f.map->space().circles.size()) << "local maps must be local";
+    }
+  }
+}
+
+TEST(PaperStrategy, MostQueriesOfPaper200Succeed) {
+  const Family& f = family("paper-200-s1");
+  WorkerPool pool(2);
+  std::size_t ok = 0;
+  for (std::size_t q = 0; q < f.queries.queries.size(); ++q) {
+    const PlanResult r = planWith(f, q, Strategy::Paper, pool);
+    if (r.status == StatusCode::Ok) {
+      ++ok;
+      const Query& qq = f.queries.queries[q];
+      EXPECT_TRUE(validatePath(f.map->space(), r.path, qq.start, qq.goal).isOk());
+    } else {
+      EXPECT_FALSE(r.message.empty());
+      EXPECT_TRUE(r.path.empty());
+    }
+  }
+  EXPECT_GE(ok, f.queries.queries.size() * 2 / 3);
+}
+
+// ------------------------------------------------------------------------------------
+// Auxiliary points (eqs. 17-18) and local confined maps
+
+TEST(AuxPoints, NewtonRaphsonLandsInFreeSpaceOnTheDirectLine) {
+  ConfigSpace space{{{0.0, 0.0}, {1.0, 1.0}},
+                    {{0.3, 0.3, 0.08}, {0.52, 0.5, 0.1}, {0.7, 0.72, 0.05}, {0.45, 0.42, 0.06}}};
+  CircleIndex index(space, 1e-9);
+  const Vec2 a{0.0, 0.0}, b{1.0, 1.0};
+  for (double grow : {0.0, 0.5}) {
+    const auto pts = detail::auxPointsNewton(index, a, b, 5, 0.02, grow);
+    ASSERT_FALSE(pts.empty());
+    bool some_moved = false;
+    double last_t = 0.0;
+    for (const auto& ap : pts) {
+      EXPECT_TRUE(isFree(space, ap.p)) << ap.p.x << "," << ap.p.y;
+      // DT = 0 (eq. 18, scaled by a - x0): on the direct line up to rounding.
+      const double dt = (b.y - a.y) * (ap.p.x - a.x) - (b.x - a.x) * (ap.p.y - a.y);
+      EXPECT_LT(std::abs(dt), 1e-9);
+      EXPECT_GT(ap.t, last_t);
+      EXPECT_LT(ap.t, 1.0);
+      last_t = ap.t;
+      some_moved |= ap.iterations > 0;
+    }
+    EXPECT_TRUE(some_moved) << "seeds at t = 1/3 and 1/2 lie inside circles";
+  }
+}
+
+TEST(AuxPoints, ClearanceMarginKeepsPointsOffTheRim) {
+  // Where the grown circles leave room on the line, points keep grow * r from the circle.
+  ConfigSpace space{{{0.0, 0.0}, {1.0, 1.0}}, {{0.45, 0.45, 0.1}}};
+  CircleIndex index(space, 0.0);
+  const auto pts = detail::auxPointsNewton(index, {0.0, 0.0}, {1.0, 1.0}, 1, 0.02, 0.5);
+  ASSERT_EQ(pts.size(), 1u);
+  EXPECT_GT(distance(pts[0].p, {0.45, 0.45}), 0.15 - 1e-12);
+  EXPECT_GT(pts[0].iterations, 0);
+}
+
+TEST(AuxPoints, SeedOnACircleCentreIsPushedOutAlongTheLine) {
+  // The seed at t = 1/2 sits exactly on the centre (singular Jacobian).
+  ConfigSpace space{{{0.0, 0.0}, {1.0, 1.0}}, {{0.5, 0.5, 0.1}}};
+  CircleIndex index(space, 0.0);
+  const auto pts = detail::auxPointsNewton(index, {0.0, 0.0}, {1.0, 1.0}, 1, 0.02, 0.0);
+  ASSERT_EQ(pts.size(), 1u);
+  EXPECT_TRUE(isFree(space, pts[0].p));
+  EXPECT_NEAR(pts[0].p.x, pts[0].p.y, 1e-12);
+  EXPECT_GT(pts[0].iterations, 0);
+}
+
+TEST(LocalMap, ContainsExactlyTheObstaclesOfTheRegion) {
+  const Family& f = family("paper-2000-s1");
+  const ConfigSpace& space = f.map->space();
+  CircleIndex index(space, 0.0);
+  const Bounds roi = detail::legRegion({0.3, 0.2}, {0.45, 0.4}, 0.05, space.bounds);
+  EXPECT_DOUBLE_EQ(roi.min.x, 0.25);
+  EXPECT_DOUBLE_EQ(roi.max.y, 0.45);
+  const auto ids = detail::circlesInRegion(index, roi);
+  std::vector<std::uint32_t> brute;
+  for (std::uint32_t k = 0; k < space.circles.size(); ++k) {
+    const Circle& c = space.circles[k];
+    const double dx = c.x - std::clamp(c.x, roi.min.x, roi.max.x);
+    const double dy = c.y - std::clamp(c.y, roi.min.y, roi.max.y);
+    if (dx * dx + dy * dy <= c.r * c.r) brute.push_back(k);
+  }
+  EXPECT_EQ(ids, brute);
+  EXPECT_GT(ids.size(), 10u);
+  EXPECT_LT(ids.size(), space.circles.size() / 4);
+}
+
+TEST(LocalMap, WallsKeepTheLegInsideItsRegion) {
+  const Family& f = family("paper-200-s1");
+  const ConfigSpace& space = f.map->space();
+  CircleIndex index(space, 1e-9);
+  // Legs between free points, each confined to its region.
+  const auto aux = detail::auxPointsNewton(index, {0.0, 0.0}, {1.0, 1.0}, 4);
+  Polyline pts{{0.0, 0.0}};
+  for (const auto& ap : aux) pts.push_back(ap.p);
+  pts.push_back({1.0, 1.0});
+  std::vector<detail::LegTask> tasks;
+  for (std::size_t k = 1; k < pts.size(); ++k) {
+    detail::LegTask t;
+    t.a = pts[k - 1];
+    t.b = pts[k];
+    t.roi = detail::legRegion(t.a, t.b, 0.2 * distance(t.a, t.b) + 0.02, space.bounds);
+    tasks.push_back(t);
+  }
+  InlineExecutor ex;
+  const auto out = detail::runLegs(*f.map, index, tasks, {}, {}, ex);
+  ASSERT_EQ(out.size(), tasks.size());
+  std::size_t ok = 0;
+  for (std::size_t k = 0; k < out.size(); ++k) {
+    EXPECT_EQ(out[k].obstacles, detail::circlesInRegion(index, tasks[k].roi).size());
+    for (const Vec2& p : out[k].track.points) {
+      EXPECT_TRUE(tasks[k].roi.contains(p)) << "leg " << k << " left its region at " << p.x
+                                            << ", " << p.y;
+    }
+    if (out[k].usable()) ++ok;
+  }
+  EXPECT_GE(ok, 1u);
+}
+
+// ------------------------------------------------------------------------------------
+// Shortening
+
+TEST(Shortening, KeepsEndpointsValidityAndNeverGrows) {
+  const Family& f = family("paper-200-s1");
+  const ConfigSpace& space = f.map->space();
+  CircleIndex index(space, 1e-9);
+  detail::FreeSpaceGrid grid(space, 128, 1e-9);
+  StatusCode sc;
+  const auto rm = detail::roadmapPath(grid, index, {0.0, 0.0}, {1.0, 1.0}, {}, sc);
+  ASSERT_TRUE(rm.has_value());
+  EXPECT_TRUE(validatePath(space, *rm, {0.0, 0.0}, {1.0, 1.0}).isOk());
+  const Polyline s = detail::shortenPath(*rm, index, {});
+  EXPECT_TRUE(validatePath(space, s, {0.0, 0.0}, {1.0, 1.0}).isOk());
+  EXPECT_LE(polylineLength(s), polylineLength(*rm));
+  EXPECT_LT(s.size(), rm->size());
+  EXPECT_LE(polylineLength(s), 1.05 * f.optimum[0]);
+}
+
+// ------------------------------------------------------------------------------------
+// Determinism, deadline, cancel
+
+TEST(Strategies, DeterministicAcrossExecutors) {
+  for (const char* name : {"paper-200-s1", "paper-2000-s1"}) {
+    const Family& f = family(name);
+    for (Strategy s : {Strategy::Robust, Strategy::Paper}) {
+      for (std::size_t q : {std::size_t{0}, std::size_t{3}}) {
+        InlineExecutor inl;
+        WorkerPool pool(2);
+        const PlanResult r1 = planWith(f, q, s, inl);
+        const PlanResult r2 = planWith(f, q, s, pool);
+        ASSERT_EQ(r1.status, r2.status) << name << " q" << q;
+        ASSERT_EQ(r1.path.size(), r2.path.size()) << name << " q" << q;
+        for (std::size_t k = 0; k < r1.path.size(); ++k) {
+          ASSERT_EQ(r1.path[k].x, r2.path[k].x);
+          ASSERT_EQ(r1.path[k].y, r2.path[k].y);
+        }
+        EXPECT_EQ(r1.steps, r2.steps);
+        EXPECT_EQ(r1.submaps.size(), r2.submaps.size());
+      }
+    }
+  }
+}
+
+TEST(Strategies, DeadlineAndCancelAreHonoured) {
+  const Family& f = family("scale-20000-s1");
+  WorkerPool pool(2);
+  for (Strategy s : {Strategy::Robust, Strategy::Paper}) {
+    const PlanResult late =
+        planWith(f, 0, s, pool, StopCondition::after(std::chrono::nanoseconds(0)));
+    EXPECT_EQ(late.status, StatusCode::Timeout) << strategyName(s) << ": " << late.message;
+    EXPECT_TRUE(late.path.empty());
+    CancelToken token;
+    token.cancel();
+    const PlanResult cancelled =
+        planWith(f, 0, s, pool, StopCondition(StopCondition::Clock::time_point::max(), token));
+    EXPECT_EQ(cancelled.status, StatusCode::Cancelled) << strategyName(s);
+    EXPECT_TRUE(cancelled.path.empty());
+  }
+}
+
+}  // namespace
+}  // namespace hppm::common
