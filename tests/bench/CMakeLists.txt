@@ -50,3 +50,17 @@ if(HPPM_BUILD_TESTS)
     LIBS hppm::common)
   target_include_directories(test_bench_exact_checker PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 endif()
+
+# --- bench_core (MODEL): one HPPM path per iteration on paper-200 / paper-2000, Direct and
+# default strategy; median/max time, steps, length / optimum, success (see bench_core.cpp).
+find_package(benchmark REQUIRED)
+add_executable(bench_core bench_core.cpp)
+target_link_libraries(bench_core PRIVATE
+  hppm::common benchmark::benchmark nlohmann_json::nlohmann_json hppm_warnings)
+target_compile_definitions(bench_core PRIVATE
+  HPPM_TEST_DATA_DIR="${HPPM_TEST_DATA_DIR}" HPPM_BENCH_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
+# Smoke run (no timing assertion): the program runs end to end on one query per family.
+add_test(NAME bench_core_smoke
+  COMMAND bench_core --benchmark_filter=q00 --benchmark_min_time=0.001)
+set_tests_properties(bench_core_smoke PROPERTIES LABELS integration TIMEOUT 120
+  ENVIRONMENT "HPPM_BENCH_REPETITIONS=1;HPPM_BENCH_MIN_TIME=0.001;HPPM_BENCH_DEADLINE_MS=2000")
