@@ -148,6 +148,8 @@ std::string markdownReport(const std::vector<RowResult>& rows, const std::string
                (q.message.empty() ? "" : ": " + q.message);
       } else if (!q.deterministic) {
         what = "path differs between rounds (not deterministic)";
+      } else if (!q.note.empty()) {
+        what = q.note;
       }
       if (what.empty()) continue;
       if (what.size() > 220) what = what.substr(0, 217) + "...";

@@ -28,6 +28,8 @@ struct QueryOutcome {
   std::string status;            ///< planner status name (e.g. "ok", "step_limit", "timeout")
   std::string message;           ///< planner message when not ok
   bool deterministic = true;     ///< every round gave the bit-identical path (hppm)
+  std::string producer;          ///< hppm: the strategy that produced the path
+  std::string note;              ///< an anomaly worth listing even on success
 };
 
 /// One benchmark row: a planner configuration on one family.

@@ -15,6 +15,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -166,7 +167,16 @@ void benchHppm(benchmark::State& state, std::size_t fi, Strategy strategy, unsig
     o.status = std::string(common::statusName(r.status));
     o.message = r.message;
     o.deterministic = deterministic[q];
-    if (o.ok) checkPath(f, row.planner, o, r.path, f.queries[q].start, f.queries[q].goal);
+    if (o.ok) {
+      checkPath(f, row.planner, o, r.path, f.queries[q].start, f.queries[q].goal);
+      o.producer = std::string(common::strategyName(r.strategy));
+      if (std::abs(r.length - o.length) > 1e-9 * std::max(1.0, o.length)) {
+        std::ostringstream note;
+        note.precision(12);
+        note << "reported length " << r.length << " differs from the path's length " << o.length;
+        o.note = note.str();
+      }
+    }
     row.outcomes.push_back(std::move(o));
   }
   setRowCounters(state, row);
@@ -476,6 +486,30 @@ std::string comparisonReport(const std::vector<RowResult>& rows) {
   return md.str();
 }
 
+/// Which strategy produced the paths of the default (robust, 2 threads) rows.
+std::string producerReport(const std::vector<RowResult>& rows) {
+  std::ostringstream md;
+  for (const RowResult& r : rows) {
+    if (r.planner != hppmLabel(Strategy::Robust, 2)) continue;
+    std::vector<std::pair<std::string, int>> counts;
+    for (const QueryOutcome& q : r.outcomes) {
+      if (!q.ok) continue;
+      auto it = std::find_if(counts.begin(), counts.end(),
+                             [&](const auto& c) { return c.first == q.producer; });
+      if (it == counts.end()) {
+        counts.emplace_back(q.producer, 1);
+      } else {
+        ++it->second;
+      }
+    }
+    if (counts.empty()) continue;
+    md << "- " << r.family << " / " << r.planner << ":";
+    for (const auto& [name, n] : counts) md << " " << name << " " << n;
+    md << "\n";
+  }
+  return md.str();
+}
+
 /// The issue's targets (#4 section 4) checked against hppm robust (2 threads), the default.
 std::string targetsReport(const std::vector<RowResult>& rows) {
   std::ostringstream md;
@@ -589,6 +623,10 @@ int main(int argc, char** argv) {
   std::string report = markdownReport(rows, header.str());
   const std::string cmp = comparisonReport(rows);
   if (!cmp.empty()) report += "\nhppm against OMPL:\n\n" + cmp;
+  const std::string producers = producerReport(rows);
+  if (!producers.empty()) {
+    report += "\nStrategy that produced each hppm path (PlanResult::strategy):\n\n" + producers;
+  }
   const std::string targets = targetsReport(rows);
   if (!targets.empty()) {
     report += "\nIssue #4 targets, hppm robust (2 thr) (times depend on machine load):\n\n" +
