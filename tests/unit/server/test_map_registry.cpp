@@ -1,0 +1,168 @@
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <filesystem>
+#include <fstream>
+#include <thread>
+#include <vector>
+
+#include "hppm/server/map_registry.hpp"
+
+namespace hppm::server {
+namespace {
+
+using common::StatusCode;
+
+common::Map smallMap(const std::string& name, std::size_t circles = 1) {
+  common::Map m;
+  m.name = name;
+  m.bounds = {{0, 0}, {1, 1}};
+  for (std::size_t i = 0; i < circles; ++i) {
+    m.circles.push_back({0.1 + 0.8 * static_cast<double>(i % 10) / 10.0,
+                         0.1 + 0.8 * static_cast<double>(i / 10 % 10) / 10.0, 0.01});
+  }
+  return m;
+}
+
+TEST(MapRegistry, AssignsVersionsAndKeepsTheNewestN) {
+  MapRegistry reg(2, 10, 1000);
+  auto v1 = reg.add(smallMap("a"));
+  ASSERT_TRUE(v1) << v1.status().toString();
+  EXPECT_EQ(v1.value().version, 1u);
+  auto v2 = reg.add(smallMap("a", 2));
+  ASSERT_TRUE(v2);
+  EXPECT_EQ(v2.value().version, 2u);
+  auto v5 = reg.add(smallMap("a", 3), 5);  // explicit, newer
+  ASSERT_TRUE(v5);
+  EXPECT_EQ(v5.value().version, 5u);
+
+  EXPECT_EQ(reg.find("a").value().version, 5u);  // 0 = newest
+  EXPECT_EQ(reg.find("a").value().map->map().circles.size(), 3u);
+  EXPECT_EQ(reg.find("a", 2).value().version, 2u);
+  // Only two versions are kept: 1 was evicted.
+  auto gone = reg.find("a", 1);
+  ASSERT_FALSE(gone);
+  EXPECT_EQ(gone.status().code(), StatusCode::MapVersionMismatch);
+  EXPECT_NE(gone.status().message().find("held: 2, 5"), std::string::npos)
+      << gone.status().message();
+  // An evicted version stays alive for whoever still holds it.
+  EXPECT_EQ(v1.value().map->map().circles.size(), 1u);
+  EXPECT_EQ(reg.size(), 1u);
+}
+
+TEST(MapRegistry, RefusesOlderExplicitVersions) {
+  MapRegistry reg(3, 10, 1000);
+  ASSERT_TRUE(reg.add(smallMap("a"), 4));
+  auto same = reg.add(smallMap("a"), 4);
+  ASSERT_FALSE(same);
+  EXPECT_EQ(same.status().code(), StatusCode::MapVersionMismatch);
+  auto older = reg.add(smallMap("a"), 2);
+  ASSERT_FALSE(older);
+  EXPECT_EQ(older.status().code(), StatusCode::MapVersionMismatch);
+  EXPECT_EQ(reg.find("a").value().version, 4u);
+}
+
+TEST(MapRegistry, LookupErrors) {
+  MapRegistry reg(2, 10, 1000);
+  auto unknown = reg.find("nope");
+  ASSERT_FALSE(unknown);
+  EXPECT_EQ(unknown.status().code(), StatusCode::UnknownMap);
+  EXPECT_NE(unknown.status().message().find("nope"), std::string::npos);
+}
+
+TEST(MapRegistry, UploadErrors) {
+  MapRegistry reg(2, 2, 5);
+  auto big = reg.add(smallMap("big", 6));
+  ASSERT_FALSE(big);
+  EXPECT_EQ(big.status().code(), StatusCode::RequestTooLarge);
+  EXPECT_NE(big.status().message().find("at most 5"), std::string::npos);
+
+  auto invalid = smallMap("bad");
+  invalid.circles[0].r = -1.0;
+  auto bad = reg.add(invalid);
+  ASSERT_FALSE(bad);
+  EXPECT_EQ(bad.status().code(), StatusCode::InvalidMap);
+  EXPECT_NE(bad.status().message().find("circles[0].r"), std::string::npos)
+      << bad.status().message();
+
+  auto unnamed = reg.add(smallMap(""));
+  ASSERT_FALSE(unnamed);
+  EXPECT_EQ(unnamed.status().code(), StatusCode::InvalidMap);
+
+  ASSERT_TRUE(reg.add(smallMap("m1")));
+  ASSERT_TRUE(reg.add(smallMap("m2")));
+  auto third = reg.add(smallMap("m3"));  // max_maps = 2
+  ASSERT_FALSE(third);
+  EXPECT_EQ(third.status().code(), StatusCode::RequestTooLarge);
+  ASSERT_TRUE(reg.add(smallMap("m1")));  // a new version of a held id is fine
+  EXPECT_EQ(reg.size(), 2u);
+  const auto list = reg.list();
+  ASSERT_EQ(list.size(), 2u);
+  EXPECT_EQ(list[0].id, "m1");
+  EXPECT_EQ(list[0].version, 2u);
+  EXPECT_EQ(list[1].id, "m2");
+}
+
+TEST(MapRegistry, ConcurrentUploadsAndLookups) {
+  MapRegistry reg(3, 100, 1000);
+  ASSERT_TRUE(reg.add(smallMap("shared")));
+  constexpr int kWriters = 2;
+  constexpr int kUploads = 30;
+  std::atomic<bool> done{false};
+  std::atomic<int> lookups_ok{0};
+  std::vector<std::thread> threads;
+  for (int w = 0; w < kWriters; ++w) {
+    threads.emplace_back([&] {
+      for (int i = 0; i < kUploads; ++i) ASSERT_TRUE(reg.add(smallMap("shared", 1 + i % 5)));
+    });
+  }
+  for (int r = 0; r < 2; ++r) {
+    threads.emplace_back([&] {
+      std::uint32_t last = 0;
+      // At least 100 lookups each, and on until the uploads are over.
+      for (int n = 0; n < 100 || !done.load(); ++n) {
+        auto f = reg.find("shared");
+        ASSERT_TRUE(f);
+        // Versions only grow, and each held map is intact.
+        EXPECT_GE(f.value().version, last);
+        last = f.value().version;
+        EXPECT_GE(f.value().map->map().circles.size(), 1u);
+        lookups_ok.fetch_add(1);
+      }
+    });
+  }
+  for (int w = 0; w < kWriters; ++w) threads[w].join();
+  done = true;
+  for (std::size_t i = kWriters; i < threads.size(); ++i) threads[i].join();
+  // Every upload got its own version: 1 + 60 versions were assigned, no duplicates.
+  EXPECT_EQ(reg.find("shared").value().version, 1u + kWriters * kUploads);
+  EXPECT_GE(lookups_ok.load(), 200);
+}
+
+TEST(MapRegistry, PreloadsTheSampleMapsAndSkipsBadFiles) {
+  MapRegistry reg(2, 100, 50000);
+  const auto outcomes = preloadMaps(reg, std::string(HPPM_TEST_DATA_DIR) + "/maps");
+  ASSERT_EQ(outcomes.size(), 5u);
+  for (const auto& o : outcomes) EXPECT_TRUE(o.status) << o.file << ": " << o.status.toString();
+  EXPECT_TRUE(reg.find("paper-200-s1"));
+  EXPECT_TRUE(reg.find("scale-20000-s1"));
+
+  const auto dir = std::filesystem::temp_directory_path() / "hppm-test-preload";
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "a-bad.map.json") << R"({"format": "hppm-map/1", "name": "x"})";
+  std::ofstream(dir / "b-good.map.json")
+      << R"({"format": "hppm-map/1", "name": "good", "bounds": {"min": [0, 0], "max": [1, 1]},
+            "circles": [{"x": 0.5, "y": 0.5, "r": 0.1}]})";
+  std::ofstream(dir / "ignored.json") << "{}";
+  MapRegistry reg2(2, 100, 50000);
+  const auto o2 = preloadMaps(reg2, dir.string());
+  ASSERT_EQ(o2.size(), 2u);
+  EXPECT_FALSE(o2[0].status);
+  EXPECT_EQ(o2[0].status.code(), StatusCode::InvalidMap);
+  EXPECT_TRUE(o2[1].status) << o2[1].status.toString();
+  EXPECT_EQ(reg2.size(), 1u);
+  EXPECT_TRUE(reg2.find("good"));
+}
+
+}  // namespace
+}  // namespace hppm::server
