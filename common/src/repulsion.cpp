@@ -23,6 +23,14 @@
 // small obstacles (r^3 / d^2) stays small, so the curve hugs the line AB except where it
 // must go round. Walls: |p_j| = kWallRepulsionGain * s: strong only within a few hundredths
 // of the wall face (eq. 15 term ~ p beta / (4 eta delta)), negligible in the interior.
+//
+// Endpoint cap. Eliminating lambda, G = l0 + (W - Q) + (Q - W(A)) (1 - lambda): a mismatch
+// between W(A) and Q = W(B) is spread linearly along the leg and tilts the whole curve off
+// AB by about |Q - W(A)| / s. A start or goal very close to an obstacle or to a wall makes
+// that term's value there huge (it grows like 1/C) and sends the curve across the map.
+// So each term's magnitude is capped such that its own contribution to the mismatch,
+// |p| |1/(2 C(A)) - 1/(2 C(B))|, is at most kEndpointImbalance * s * |AB|. Terms that see
+// A and B alike (a wall along which both lie) are not affected. Overrides are used as given.
 #include "repulsion.hpp"
 
 #include <algorithm>
@@ -51,6 +59,15 @@ std::uint32_t findRoot(std::vector<std::uint32_t>& parent, std::uint32_t i) {
     i = parent[i];
   }
   return i;
+}
+
+// Caps |p| so that |p| |1/(2 ca) - 1/(2 cb)| <= kEndpointImbalance * scale (ca, cb > 0: the
+// term's C or R at A and B).
+double capForEndpoints(double mag, double ca, double cb, double scale) noexcept {
+  if (!(ca > 0.0) || !(cb > 0.0)) return mag;
+  const double diff = std::abs(0.5 / ca - 0.5 / cb);
+  const double limit = tuning::kEndpointImbalance * scale;
+  return diff * mag > limit ? limit / diff : mag;
 }
 
 }  // namespace
@@ -119,6 +136,7 @@ std::vector<double> obstacleRepulsions(std::span<const Circle> circles, Vec2 a, 
                                        const RepulsionOverrides& overrides,
                                        const Bounds* confine) {
   const double s = linearScale(a, b);
+  const double len = distance(a, b);
   const std::size_t n = circles.size();
   const std::vector<std::uint32_t> cluster = clusterCircles(circles);
   // Per cluster: extent across AB (signed distances), and the wall sign if it touches one.
@@ -156,9 +174,14 @@ std::vector<double> obstacleRepulsions(std::span<const Circle> circles, Vec2 a, 
       const double mid = 0.5 * (lo[k] + hi[k]);
       sign = mid < -tuning::kOnLineTieFraction * c.r ? -1.0 : 1.0;
     }
-    const double mag = overrides.obstacle > 0.0
-                           ? overrides.obstacle
-                           : tuning::kObstacleRepulsionGain * s * c.r * c.r * c.r;
+    double mag = overrides.obstacle;
+    if (!(mag > 0.0)) {
+      mag = tuning::kObstacleRepulsionGain * s * c.r * c.r * c.r;
+      const double r2 = c.r * c.r;
+      const double ca = (a.x - c.x) * (a.x - c.x) + (a.y - c.y) * (a.y - c.y) - r2;
+      const double cb = (b.x - c.x) * (b.x - c.x) + (b.y - c.y) * (b.y - c.y) - r2;
+      mag = capForEndpoints(mag, ca, cb, s * len);
+    }
     p[i] = sign * mag;
   }
   return p;
@@ -167,10 +190,16 @@ std::vector<double> obstacleRepulsions(std::span<const Circle> circles, Vec2 a, 
 std::array<double, 4> wallRepulsions(const Bounds& rect, Vec2 a, Vec2 b,
                                      const RepulsionOverrides& overrides) {
   const double s = linearScale(a, b);
-  const double mag = overrides.wall > 0.0 ? overrides.wall : tuning::kWallRepulsionGain * s;
-  const std::array<SuperellipseWall, 4> walls = confiningWalls(rect, {0, 0, 0, 0});
+  const std::array<SuperellipseWall, 4> walls = confiningWalls(rect, {1, 1, 1, 1});
+  // R_j at A and B from the wall's own field (p = 1: W = 1 / (2 R)).
   std::array<double, 4> p{};
   for (std::size_t j = 0; j < 4; ++j) {
+    double mag = overrides.wall;
+    if (!(mag > 0.0)) {
+      const ObstacleField one({}, {}, std::span<const SuperellipseWall>(&walls[j], 1));
+      mag = capForEndpoints(tuning::kWallRepulsionGain * s, one.evaluate(a).min_c,
+                            one.evaluate(b).min_c, s * distance(a, b));
+    }
     const double side = signedSide(a, b, walls[j].centre);
     p[j] = (side < 0.0 ? -1.0 : 1.0) * mag;
   }

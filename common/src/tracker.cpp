@@ -114,7 +114,8 @@ public:
 
   // Corrector: Newton-Raphson on (H1, H2, S) from z (eq. 13).
   Failure correct(const V3& c, double r, V3 z, Point& out, int& iterations) noexcept {
-    const double tol = tuning::kNewtonTolerance;
+    const double tol =
+        options_.newton_tolerance > 0.0 ? options_.newton_tolerance : tuning::kNewtonTolerance;
     const V3 row1{hm_.m1, -1.0, a1_};
     for (int j = 0;; ++j) {
       const FieldSample s = field_.evaluate(z[0], z[1]);
@@ -339,6 +340,15 @@ TrackResult trackCurve(const ObstacleField& field, Vec2 start, Vec2 goal,
       // Predictor (eq. 12).
       const V3 zp{cur.z[0] + r * t[0], cur.z[1] + r * t[1], cur.z[2] + r * t[2]};
       Failure f = tr.correct(cur.z, r, zp, next, iterations);
+      if (options.fault != TrackOptions::Fault::None && res.steps >= options.fault_step) {
+        switch (options.fault) {
+          case TrackOptions::Fault::PredictorBlocked: f = Failure::PredictorBlocked; break;
+          case TrackOptions::Fault::CorrectorDiverged: f = Failure::Diverged; break;
+          case TrackOptions::Fault::SingularJacobian: f = Failure::Singular; break;
+          case TrackOptions::Fault::Reversion: f = Failure::Backward; break;
+          case TrackOptions::Fault::None: break;
+        }
+      }
       if (f == Failure::None) {
         const V3 chord{next.z[0] - cur.z[0], next.z[1] - cur.z[1], next.z[2] - cur.z[2]};
         const double chord_len = norm3(chord);
@@ -404,9 +414,14 @@ TrackResult trackCurve(const ObstacleField& field, Vec2 start, Vec2 goal,
     t = t_next;
 
     // Escape ("lambda diverged").
-    if (!box.contains({cur.z[0], cur.z[1]}) || !std::isfinite(cur.z[2])) {
+    const double lam = cur.z[2] / len;
+    const bool lambda_out = options.lambda_span > 0.0 &&
+                            (lam < -options.lambda_span || lam > 1.0 + options.lambda_span);
+    if (lambda_out || !box.contains({cur.z[0], cur.z[1]}) || !std::isfinite(cur.z[2])) {
       return finish(StatusCode::LambdaDiverged,
-                    "curve left the region around the map at " + fmtPoint(cur.z[0], cur.z[1]) +
+                    std::string(lambda_out ? "lambda left [-span, 1 + span]"
+                                           : "curve left the region around the map") +
+                        " at " + fmtPoint(cur.z[0], cur.z[1]) +
                         " (lambda " + fmt(cur.z[2] / len) + ")");
     }
     // Stagnation / cycling: no progress toward B over a window.

@@ -77,6 +77,18 @@ struct TrackOptions {
   /// When set, every accepted point must lie in this closed box (e.g. the map's bounds);
   /// a step leaving it is retried smaller, like a step into a prohibited area.
   std::optional<Bounds> keep_inside;
+  /// lambda must stay within [-lambda_span, 1 + lambda_span] (LambdaDiverged otherwise);
+  /// 0 = automatic: the curve may not leave the field's extent grown by
+  /// tuning::kEscapeMargin (lambda is affine in position, so that bounds lambda too).
+  double lambda_span = 0.0;
+  /// Eq. 14 tolerance (as a distance, see tuning::kNewtonTolerance); 0 = the paper's 1e-6.
+  double newton_tolerance = 0.0;
+  /// Fault injection for tests: from step `fault_step` on, every attempt of a step fails
+  /// in the given way, which drives the retry machinery to the matching status.
+  enum class Fault : std::uint8_t { None, PredictorBlocked, CorrectorDiverged, SingularJacobian,
+                                    Reversion };
+  Fault fault = Fault::None;
+  std::uint32_t fault_step = 0;
 };
 
 /// The outcome of tracing one curve.

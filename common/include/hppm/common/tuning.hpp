@@ -20,16 +20,19 @@ inline constexpr std::size_t kFieldLanes = 8;
 /// Distance between a confining wall's prohibited area and the rectangle it confines.
 /// Must be > 0 so every point of the closed rectangle (starts/goals may lie on its edge)
 /// has finite W; small so that a curve cannot squeeze between wall and rectangle.
-inline constexpr double kWallGap = 1e-3;
+inline constexpr double kWallGap = 1e-5;
 /// Half-thickness (beta of eq. 16 across the wall) of each wall superellipse. Only the inner
 /// face matters; a thick wall keeps R well conditioned along the face.
 inline constexpr double kWallHalfThickness = 0.5;
-/// Superellipse exponent eta of eq. 16 (R uses power 2*eta). 4 gives nearly rectangular
-/// walls whose term decays fast into the interior (so walls barely bend the curve far away).
-inline constexpr int kWallEta = 4;
-/// Walls extend past the rectangle's corners by this much on each end, so that the four
-/// prohibited areas overlap and the corners are closed.
-inline constexpr double kWallCornerOverlap = 0.25;
+/// Superellipse exponent eta of eq. 16 (R uses power 2*eta). 8 gives nearly rectangular
+/// walls whose term decays fast into the interior (so walls barely bend the curve far away)
+/// and whose face stays flat along the whole side: with kWallCornerOverlap = 0.5 the face
+/// recedes from the side by only ~beta * 0.5^16 / 16 ~ 5e-7 at the rectangle's corners
+/// (eta = 4 with a short overlap left a 2.6e-3 slit there that curves slipped into).
+inline constexpr int kWallEta = 8;
+/// Walls extend past the rectangle's corners by this much (relative to the longer side) on
+/// each end, so that the four prohibited areas overlap and the corners are closed.
+inline constexpr double kWallCornerOverlap = 0.5;
 
 // ---------------------------------------------------------------------------------------
 // Repulsion rule (repulsion.cpp). |p_i| = kObstacleRepulsionGain * s * r_i^3, where s is the
@@ -48,6 +51,10 @@ inline constexpr double kWallRepulsionGain = 2e-3;
 /// Obstacles whose centre lies within this signed distance of the line A->B (relative to
 /// their radius) are "on the line": ties are broken deterministically (see repulsion.cpp).
 inline constexpr double kOnLineTieFraction = 1e-9;
+/// Endpoint cap of the repulsion rule: each term's share of the mismatch W(A) - W(B) is at
+/// most this fraction of s |AB|, so the curve is tilted off AB by at most ~2% of the leg per
+/// term even when the start or goal lies right next to an obstacle or a wall.
+inline constexpr double kEndpointImbalance = 0.02;
 /// Circles closer than this fraction of their radii sum (gap < f (r_i + r_j)) are one
 /// cluster with one sign: a + and a - area touching make a cusp the curve runs into, and a
 /// hairline gap between them forces tiny steps.

@@ -1,0 +1,190 @@
+// Obstacle field W (eqs. 8-9, 15-16): values, analytic gradient vs finite differences,
+// prohibited areas, walls, exact segment tests.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include "hppm/common/field.hpp"
+#include "hppm/common/path_validator.hpp"
+#include "repulsion.hpp"
+#include "spatial_grid.hpp"
+
+namespace hppm::common {
+namespace {
+
+// Central differences of W with a step relative to the local scale.
+void expectGradientMatches(const ObstacleField& f, double x, double y) {
+  const FieldSample s = f.evaluate(x, y);
+  ASSERT_FALSE(s.blocked());
+  const double h = 1e-6;
+  const double wx = (f.evaluate(x + h, y).w - f.evaluate(x - h, y).w) / (2 * h);
+  const double wy = (f.evaluate(x, y + h).w - f.evaluate(x, y - h).w) / (2 * h);
+  const double scale = std::max({1.0, std::abs(s.wx), std::abs(s.wy)});
+  EXPECT_NEAR(s.wx, wx, 1e-5 * scale) << "at " << x << ", " << y;
+  EXPECT_NEAR(s.wy, wy, 1e-5 * scale) << "at " << x << ", " << y;
+}
+
+TEST(Field, EmptyFieldIsZero) {
+  ObstacleField f;
+  const FieldSample s = f.evaluate(0.3, -2.0);
+  EXPECT_EQ(s.w, 0.0);
+  EXPECT_EQ(s.wx, 0.0);
+  EXPECT_EQ(s.wy, 0.0);
+  EXPECT_FALSE(s.blocked());
+}
+
+TEST(Field, SingleCircleValueMatchesEquation8) {
+  const std::vector<Circle> c{{0.5, 0.5, 0.1}};
+  const std::vector<double> p{0.02};
+  ObstacleField f(c, p);
+  const double x = 0.8, y = 0.6;
+  const double C = (x - 0.5) * (x - 0.5) + (y - 0.5) * (y - 0.5) - 0.01;
+  const FieldSample s = f.evaluate(x, y);
+  EXPECT_DOUBLE_EQ(s.w, 0.02 / (std::abs(C) + C));
+  EXPECT_DOUBLE_EQ(s.wx, -0.02 * (x - 0.5) / (C * C));
+  EXPECT_DOUBLE_EQ(s.wy, -0.02 * (y - 0.5) / (C * C));
+  EXPECT_DOUBLE_EQ(s.min_c, C);
+}
+
+TEST(Field, GradientMatchesFiniteDifferencesCircles) {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::vector<Circle> circles;
+  std::vector<double> p;
+  for (int i = 0; i < 37; ++i) {  // not a multiple of the lane width: exercises padding
+    circles.push_back({u(rng), u(rng), 0.01 + 0.03 * u(rng)});
+    p.push_back((u(rng) - 0.5) * 1e-3);
+  }
+  ObstacleField f(circles, p);
+  int tested = 0;
+  for (int k = 0; k < 400 && tested < 100; ++k) {
+    const double x = u(rng), y = u(rng);
+    if (f.evaluate(x, y).blocked() || f.evaluate(x, y).min_c < 1e-3) continue;
+    expectGradientMatches(f, x, y);
+    ++tested;
+  }
+  EXPECT_GE(tested, 50);
+}
+
+TEST(Field, GradientMatchesFiniteDifferencesWalls) {
+  const Bounds rect{{0.0, 0.0}, {1.0, 0.8}};
+  const auto walls = confiningWalls(rect, {0.01, -0.02, 0.03, -0.04});
+  ObstacleField f({}, {}, walls);
+  for (double x : {0.05, 0.3, 0.5, 0.93}) {
+    for (double y : {0.04, 0.2, 0.4, 0.75}) expectGradientMatches(f, x, y);
+  }
+}
+
+TEST(Field, WallValueMatchesEquation16) {
+  const SuperellipseWall w{{0.0, -1.0}, 2.0, 0.5, 3, 0.1};
+  ObstacleField f({}, {}, std::vector<SuperellipseWall>{w});
+  const double x = 0.4, y = -0.3;
+  const double R = std::pow(0.4 / 2.0, 6) + std::pow(0.7 / 0.5, 6) - 1.0;
+  EXPECT_NEAR(f.evaluate(x, y).w, 0.1 / (2 * R), 1e-15);
+  EXPECT_NEAR(f.evaluate(x, y).min_c, R, 1e-14);
+}
+
+TEST(Field, ProhibitedAreasAreReportedNotNaN) {
+  const std::vector<Circle> c{{0.5, 0.5, 0.1}};
+  const std::vector<double> p{1.0};
+  ObstacleField f(c, p);
+  EXPECT_TRUE(f.evaluate(0.5, 0.5).blocked());   // centre
+  EXPECT_TRUE(f.evaluate(0.6, 0.5).blocked());   // boundary: C = 0
+  EXPECT_TRUE(f.evaluate(0.55, 0.52).blocked());
+  EXPECT_FALSE(f.evaluate(0.61, 0.5).blocked());
+  EXPECT_TRUE(f.evaluate(std::nan(""), 0.5).blocked());
+  // Just outside the boundary W overflows to inf: still reported as blocked, never inf.
+  const FieldSample s = f.evaluate(std::nextafter(0.6, 1.0), 0.5);
+  if (!s.blocked()) {
+    EXPECT_TRUE(std::isfinite(s.w));
+    EXPECT_TRUE(std::isfinite(s.wx));
+  }
+}
+
+TEST(Field, ConfiningWallsLeaveTheRectangleFree) {
+  const Bounds rect{{-2.0, 1.0}, {3.0, 2.5}};
+  const auto walls = confiningWalls(rect, {1, 1, 1, 1});
+  ObstacleField f({}, {}, walls);
+  for (int i = 0; i <= 50; ++i) {
+    for (int j = 0; j <= 50; ++j) {
+      const double x = rect.min.x + rect.width() * i / 50.0;
+      const double y = rect.min.y + rect.height() * j / 50.0;
+      EXPECT_FALSE(f.evaluate(x, y).blocked()) << x << ", " << y;
+    }
+  }
+  // Outside, beyond the gap, every side and every corner is prohibited.
+  const double g = 0.01;
+  for (Vec2 p : {Vec2{0.5, 1.0 - g}, Vec2{3.0 + g, 2.0}, Vec2{0.5, 2.5 + g}, Vec2{-2.0 - g, 2.0},
+                 Vec2{-2.0 - g, 1.0 - g}, Vec2{3.0 + g, 2.5 + g}}) {
+    EXPECT_TRUE(f.evaluate(p).blocked()) << p.x << ", " << p.y;
+  }
+}
+
+TEST(Field, SegmentFreeMatchesBruteForce) {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::vector<Circle> circles;
+  for (int i = 0; i < 300; ++i) circles.push_back({u(rng), u(rng), 0.002 + 0.02 * u(rng)});
+  const std::vector<double> p(circles.size(), 1e-5);
+  ObstacleField f(circles, p);
+  detail::CircleGrid grid(circles);
+  for (int k = 0; k < 3000; ++k) {
+    const Vec2 a{u(rng) * 1.2 - 0.1, u(rng) * 1.2 - 0.1};
+    const Vec2 b = k % 3 == 0 ? Vec2{a.x + 0.02 * (u(rng) - 0.5), a.y + 0.02 * (u(rng) - 0.5)}
+                              : Vec2{u(rng) * 1.2 - 0.1, u(rng) * 1.2 - 0.1};
+    std::ptrdiff_t first = -1;
+    for (std::size_t i = 0; i < circles.size(); ++i) {
+      const Circle& c = circles[i];
+      if (segmentPointDistanceSquared(a, b, {c.x, c.y}) <= c.r * c.r) {
+        first = static_cast<std::ptrdiff_t>(i);
+        break;
+      }
+    }
+    ASSERT_EQ(f.segmentFree(a, b), first < 0) << k;
+    ASSERT_EQ(grid.firstHitBySegment(a, b), first) << k;
+  }
+}
+
+TEST(Field, SegmentDistanceGrazing) {
+  // Segment tangent to the unit circle: distance exactly r -> not free (closed disk).
+  EXPECT_DOUBLE_EQ(segmentPointDistanceSquared({-2, 1}, {2, 1}, {0, 0}), 1.0);
+  EXPECT_DOUBLE_EQ(segmentPointDistanceSquared({2, 0}, {3, 0}, {0, 0}), 4.0);  // endpoint
+  EXPECT_DOUBLE_EQ(segmentPointDistanceSquared({1, 1}, {1, 1}, {0, 0}), 2.0);  // degenerate
+}
+
+TEST(Repulsion, SignsFollowTheSideOfTheLine) {
+  const Vec2 a{0.0, 0.0}, b{1.0, 1.0};
+  // Two far-apart circles on either side of the diagonal get opposite signs.
+  const std::vector<Circle> c{{0.8, 0.2, 0.01}, {0.2, 0.8, 0.01}};
+  const auto p = detail::obstacleRepulsions(c, a, b, {});
+  EXPECT_GT(p[0] * p[1] * -1.0, 0.0);
+  EXPECT_EQ(p[0] > 0.0, detail::signedSide(a, b, {0.8, 0.2}) > 0.0);
+  // Overrides set the magnitude.
+  const auto q = detail::obstacleRepulsions(c, a, b, {0.06, 0.0});
+  EXPECT_DOUBLE_EQ(std::abs(q[0]), 0.06);
+  // The sign convention flips with the slopes (4, 1) for 2nd/4th quadrant goals, but the
+  // sign stays tied to l0: check it is the sign of grad l0 . (c - a).
+  EXPECT_EQ(detail::signedSide({0, 1}, {1, 0}, {0.9, 0.9}) > 0.0,
+            detail::signedSide({0, 1}, {1, 0}, {0.1, 0.1}) < 0.0);
+}
+
+TEST(Repulsion, OverlappingCirclesShareOneSign) {
+  const Vec2 a{0.0, 0.5}, b{1.0, 0.5};
+  // A chain of overlapping circles straddling the line, mostly above it.
+  const std::vector<Circle> c{{0.5, 0.49, 0.02}, {0.5, 0.52, 0.02}, {0.5, 0.55, 0.02},
+                              {0.2, 0.3, 0.02}};
+  const auto cl = detail::clusterCircles(c);
+  EXPECT_EQ(cl[0], cl[1]);
+  EXPECT_EQ(cl[1], cl[2]);
+  EXPECT_NE(cl[3], cl[0]);
+  const auto p = detail::obstacleRepulsions(c, a, b, {});
+  EXPECT_EQ(p[0] > 0.0, p[1] > 0.0);
+  EXPECT_EQ(p[0] > 0.0, p[2] > 0.0);
+  // The cluster's extent midpoint is above the line: same sign as a circle far above.
+  EXPECT_EQ(p[0] > 0.0, detail::signedSide(a, b, {0.5, 0.9}) > 0.0);
+}
+
+}  // namespace
+}  // namespace hppm::common
