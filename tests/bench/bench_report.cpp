@@ -156,7 +156,10 @@ std::string markdownReport(const std::vector<RowResult>& rows, const std::string
       // Group identical reasons of one row (e.g. OMPL timeouts) into one line.
       auto it = std::find_if(grouped.begin(), grouped.end(),
                              [&](const auto& g) { return g.first == what; });
-      const std::string entry = std::to_string(q.query) + " (" + ms(q.time_ms) + " ms)";
+      // hppm entries carry the time to the answer; OMPL failures run to their budget anyway.
+      const std::string entry = r.can_prove_no_path
+                                    ? std::to_string(q.query) + " (" + ms(q.time_ms) + " ms)"
+                                    : std::to_string(q.query);
       if (it == grouped.end()) {
         grouped.emplace_back(what, entry);
       } else {

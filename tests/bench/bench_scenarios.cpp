@@ -26,6 +26,7 @@
 #include <thread>
 #include <vector>
 
+#include "bench_clock.hpp"
 #include "bench_report.hpp"
 #include "exact_checker.hpp"
 #include "hppm/common/planner.hpp"
@@ -135,9 +136,11 @@ void benchHppm(benchmark::State& state, std::size_t fi, Strategy strategy, unsig
     for (unsigned round = 0; round < g_config.rounds && (round == 0 || spent_ms < kRepeatBelowMs);
          ++round) {
       const auto stop = common::StopCondition::after(deadline);
+      const double cpu0 = processCpuSeconds();
       const auto t0 = Clock::now();
       PlanResult r = common::plan(prepared, request, stop, pool);
-      const double t_ms = elapsedMs(t0, Clock::now());
+      const double wall_ms = elapsedMs(t0, Clock::now());
+      const double t_ms = g_config.cpu_clock ? 1000.0 * (processCpuSeconds() - cpu0) : wall_ms;
       spent_ms += t_ms;
       times[q].push_back(t_ms);
       if (round == 0) {
@@ -199,12 +202,14 @@ double measureHppmReferenceMs(std::size_t fi) {
   std::vector<double> solvable;
   std::vector<double> all;
   for (std::size_t q = 0; q < f.queries.size(); ++q) {
+    const double cpu0 = processCpuSeconds();
     const auto t0 = Clock::now();
     common::plan(*g_prepared[fi], {f.queries[q].start, f.queries[q].goal, options},
                  common::StopCondition::after(std::chrono::milliseconds(
                      static_cast<long>(g_config.hppm_deadline_ms))),
                  pool);
-    const double t = elapsedMs(t0, Clock::now());
+    const double t = g_config.cpu_clock ? 1000.0 * (processCpuSeconds() - cpu0)
+                                        : elapsedMs(t0, Clock::now());
     all.push_back(t);
     if (f.optimal[q]) solvable.push_back(t);
   }
@@ -251,13 +256,14 @@ void benchRrtConnect(benchmark::State& state, std::size_t fi) {
   std::size_t i = 0;
   for (auto _ : state) {
     const std::size_t q = i++ % n;
-    const OmplOutcome r = solveOmpl(*f.checker, f.queries[q].start, f.queries[q].goal,
-                                    OmplPlanner::RRTConnect, g_config.rrtconnect_timeout_s, true);
-    state.SetIterationTime(r.solve_ms / 1000.0);
+    const OmplOutcome r =
+        solveOmpl(*f.checker, f.queries[q].start, f.queries[q].goal, OmplPlanner::RRTConnect,
+                  g_config.rrtconnect_timeout_s, true, g_config.cpu_clock);
+    const double t_ms = g_config.cpu_clock ? r.solve_cpu_ms : r.solve_ms;
+    state.SetIterationTime(t_ms / 1000.0);
     if (first.outcomes.size() < n) {
-      first.outcomes.push_back(omplOutcome(f, first.planner, q, r, false, r.solve_ms));
-      simple.outcomes.push_back(
-          omplOutcome(f, simple.planner, q, r, true, r.solve_ms + r.simplify_ms));
+      first.outcomes.push_back(omplOutcome(f, first.planner, q, r, false, t_ms));
+      simple.outcomes.push_back(omplOutcome(f, simple.planner, q, r, true, t_ms + r.simplify_ms));
     }
   }
   setRowCounters(state, first);
@@ -297,7 +303,7 @@ void benchOmplBudget(benchmark::State& state, std::size_t fi, OmplPlanner planne
     auto work = [&] {
       for (std::size_t q; (q = next.fetch_add(1)) < n;) {
         results[q] = solveOmpl(*f.checker, f.queries[q].start, f.queries[q].goal, planner,
-                               budget, false);
+                               budget, false, g_config.cpu_clock);
       }
     };
     std::vector<std::thread> pool;
@@ -305,12 +311,13 @@ void benchOmplBudget(benchmark::State& state, std::size_t fi, OmplPlanner planne
     work();
     for (auto& t : pool) t.join();
     double total_ms = 0.0;
-    for (const auto& r : results) total_ms += r.solve_ms;
+    for (const auto& r : results) total_ms += g_config.cpu_clock ? r.solve_cpu_ms : r.solve_ms;
     state.SetIterationTime(total_ms / 1000.0 / static_cast<double>(std::max<std::size_t>(1, n)));
   }
   row.outcomes.clear();
   for (std::size_t q = 0; q < n; ++q) {
-    row.outcomes.push_back(omplOutcome(f, row.planner, q, results[q], false, results[q].solve_ms));
+    const double t_ms = g_config.cpu_clock ? results[q].solve_cpu_ms : results[q].solve_ms;
+    row.outcomes.push_back(omplOutcome(f, row.planner, q, results[q], false, t_ms));
   }
   setRowCounters(state, row);
   state.counters["budget_ms"] = budget * 1000.0;
@@ -348,7 +355,7 @@ std::string configText() {
   o << "queries/family=" << (g_config.max_queries == 0 ? std::string("all")
                                                       : std::to_string(g_config.max_queries))
     << ", hppm rounds=" << g_config.rounds << ", hppm deadline=" << g_config.hppm_deadline_ms
-    << " ms";
+    << " ms, clock=" << (g_config.cpu_clock ? "cpu" : "wall");
 #ifdef HPPM_BENCH_WITH_OMPL
   if (g_config.run_ompl) {
     o << ", OMPL budgets=";
@@ -618,8 +625,11 @@ int main(int argc, char** argv) {
          << "Config: " << configText() << ".\n"
          << "success = solved / solvable queries; valid = paths passing the benchmark's own "
             "exact re-validation / paths returned; times over all queries of the family "
-            "(OMPL budgeted rows: wall time of solve(), i.e. the budget); len/opt over the "
-            "solved solvable queries.\n\n";
+         << (g_config.cpu_clock ? "in CPU time (hppm: process CPU summed over its threads; "
+                                  "OMPL: the solving thread's CPU; budgets in CPU time)"
+                                : "in wall time (OMPL budgeted rows: wall time of solve(), "
+                                  "i.e. about the budget)")
+         << "; len/opt over the solved solvable queries.\n\n";
   std::string report = markdownReport(rows, header.str());
   const std::string cmp = comparisonReport(rows);
   if (!cmp.empty()) report += "\nhppm against OMPL:\n\n" + cmp;

@@ -1,5 +1,9 @@
 #include "ompl_runner.hpp"
 
+#include "bench_clock.hpp"
+
+#include <pthread.h>
+
 #include <algorithm>
 #include <chrono>
 #include <memory>
@@ -111,7 +115,7 @@ std::string omplVersion() {
 }
 
 OmplOutcome solveOmpl(const ExactChecker& checker, common::Vec2 start, common::Vec2 goal,
-                      OmplPlanner planner, double budget_s, bool simplify) {
+                      OmplPlanner planner, double budget_s, bool simplify, bool cpu_clock) {
   auto space = std::make_shared<ob::RealVectorStateSpace>(2);
   ob::RealVectorBounds bounds(2);
   bounds.setLow(0, checker.bounds().min.x);
@@ -144,9 +148,23 @@ OmplOutcome solveOmpl(const ExactChecker& checker, common::Vec2 start, common::V
 
   OmplOutcome out;
   using Clock = std::chrono::steady_clock;
+  // The calling thread's CPU clock, readable from PRM*'s solution-checking thread too.
+  clockid_t cpu_id{};
+  if (pthread_getcpuclockid(pthread_self(), &cpu_id) != 0) cpu_id = CLOCK_THREAD_CPUTIME_ID;
+  const double cpu0 = clockSeconds(cpu_id);
   const auto t0 = Clock::now();
-  const ob::PlannerStatus status = ss.solve(budget_s);
+  ob::PlannerStatus status;
+  if (cpu_clock) {
+    const auto wall_stop = t0 + std::chrono::duration_cast<Clock::duration>(
+                                    std::chrono::duration<double>(5.0 * budget_s + 1.0));
+    status = ss.solve(ob::PlannerTerminationCondition([=] {
+      return clockSeconds(cpu_id) - cpu0 >= budget_s || Clock::now() >= wall_stop;
+    }));
+  } else {
+    status = ss.solve(budget_s);
+  }
   const auto t1 = Clock::now();
+  out.solve_cpu_ms = 1000.0 * (clockSeconds(cpu_id) - cpu0);
   out.solve_ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
   out.status = status.asString();
   out.exact = (status == ob::PlannerStatus::EXACT_SOLUTION) && ss.haveExactSolutionPath();

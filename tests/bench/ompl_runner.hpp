@@ -21,6 +21,7 @@ const char* omplPlannerName(OmplPlanner p);
 struct OmplOutcome {
   bool exact = false;         ///< an exact solution was found (approximate ones do not count)
   double solve_ms = 0.0;      ///< wall time of solve() (setup excluded)
+  double solve_cpu_ms = 0.0;  ///< CPU time of the calling thread during solve()
   common::Polyline path;      ///< the solution as returned (empty when !exact)
   double simplify_ms = 0.0;   ///< wall time of PathSimplifier::simplifyMax (when requested)
   common::Polyline simplified;  ///< after simplifyMax (when requested and exact)
@@ -35,8 +36,10 @@ std::string omplVersion();
 
 /// Plans start -> goal with a fresh planner for `budget_s` seconds. RRTConnect stops at its
 /// first solution; RRT*, BIT* and PRM* use the path-length objective with no cost threshold,
-/// so they refine until the budget ends. Thread-safe (each call owns its planner).
+/// so they refine until the budget ends. With `cpu_clock` the budget is CPU time of the
+/// calling thread (the thread that samples and checks motions in all four planners), with a
+/// wall-clock safety stop at 5 x budget + 1 s. Thread-safe (each call owns its planner).
 OmplOutcome solveOmpl(const ExactChecker& checker, common::Vec2 start, common::Vec2 goal,
-                      OmplPlanner planner, double budget_s, bool simplify);
+                      OmplPlanner planner, double budget_s, bool simplify, bool cpu_clock);
 
 }  // namespace hppm::bench

@@ -141,6 +141,13 @@ BenchConfig readBenchConfig(const std::string& default_maps_dir) {
     c.ompl_threads = std::max(1u, static_cast<unsigned>(parseDouble("HPPM_BENCH_OMPL_THREADS", v)));
   }
   if (const char* v = env("HPPM_BENCH_OMPL")) c.run_ompl = std::string(v) != "0";
+  if (const char* v = env("HPPM_BENCH_CLOCK")) {
+    const std::string clock = v;
+    if (clock != "wall" && clock != "cpu") {
+      throw std::runtime_error("HPPM_BENCH_CLOCK: expected 'wall' or 'cpu', got '" + clock + "'");
+    }
+    c.cpu_clock = clock == "cpu";
+  }
   if (const char* v = env("HPPM_BENCH_MARKDOWN")) c.markdown_path = v;
   return c;
 }

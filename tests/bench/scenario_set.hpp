@@ -39,6 +39,9 @@ struct BenchConfig {
   double rrtconnect_timeout_s = 2.0;    ///< HPPM_BENCH_RRTCONNECT_TIMEOUT: first-path cap
   unsigned ompl_threads = 2;            ///< HPPM_BENCH_OMPL_THREADS: budgeted solves at once
   bool run_ompl = true;                 ///< HPPM_BENCH_OMPL=0 skips every OMPL row
+  /// HPPM_BENCH_CLOCK=cpu: times and OMPL budgets in CPU time instead of wall time (for a
+  /// loaded machine; hppm's time is then its process CPU time, summed over its threads).
+  bool cpu_clock = false;
   double ten_x_factor = 10.0;           ///< the "10x hppm's time" comparison factor
   double ten_x_cap_s = 10.0;            ///< HPPM_BENCH_TENX_CAP: upper bound of that budget
   std::string markdown_path;            ///< HPPM_BENCH_MARKDOWN: also write the table here
