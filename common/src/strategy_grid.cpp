@@ -6,6 +6,8 @@
 #include <queue>
 #include <sstream>
 
+#include "strategy_tuning.hpp"
+
 namespace hppm::common::detail {
 
 void CellBits::setRange(std::size_t first, std::size_t last) {
@@ -222,17 +224,23 @@ struct Lattice {
     }
     return node[c] == kFreeNode;
   }
-  /// Lattice edge (i, j) -> (i + di, j + dj). Orthogonal and diagonal edges between two
-  /// entirely free cells lie inside those two closed cells; every other edge is checked
-  /// exactly, which lets the lattice thread gaps narrower than a cell.
+  /// Lattice edge (i, j) -> (i + di, j + dj). The segment between two cell centres lies in
+  /// the box of cells spanned by the two; when every cell of that box is entirely free the
+  /// edge is free without further work. Otherwise it is checked exactly, which lets the
+  /// lattice thread gaps narrower than a cell.
   bool edgeFree(int i, int j, int di, int dj) {
     const int a = i + di, b = j + dj;
     if (!nodeFree(a, b)) return false;
-    if (std::abs(di) <= 1 && std::abs(dj) <= 1 && g.underFree(g.index(i, j)) &&
-        g.underFree(g.index(a, b))) {
-      return true;
+    bool box_free = true;
+    for (int y = std::min(j, b); y <= std::max(j, b) && box_free; ++y) {
+      for (int x = std::min(i, a); x <= std::max(i, a); ++x) {
+        if (!g.underFree(g.index(x, y))) {
+          box_free = false;
+          break;
+        }
+      }
     }
-    return index.segmentFree(g.centre(i, j), g.centre(a, b));
+    return box_free || index.segmentFree(g.centre(i, j), g.centre(a, b));
   }
 };
 
@@ -329,7 +337,7 @@ std::optional<Polyline> roadmapPath(const FreeSpaceGrid& grid, const CircleIndex
       if (!lat.edgeFree(i, j, kMoves[k][0], kMoves[k][1])) continue;
       gcost[m] = ng;
       parent[m] = static_cast<std::int32_t>(c);
-      open.push({ng + heuristic(a, b), ng, static_cast<std::uint32_t>(m)});
+      open.push({ng + strategy_tuning::kLatticeHeuristicWeight * heuristic(a, b), ng, static_cast<std::uint32_t>(m)});
     }
   }
   if (!found) return std::nullopt;

@@ -15,6 +15,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <string>
 
 #include "prepared_map_data.hpp"
@@ -76,49 +77,115 @@ PlanResult planRobust(const PreparedMap& map, const PlanRequest& request,
     return res;
   }
 
-  // 2. Roadmap / separation proof, refining.
-  std::optional<Polyline> roadmap;
-  int level = baseResolution(space);
-  for (;; level *= 2) {
-    if (const StatusCode sc = stop.check(); sc != StatusCode::Ok) {
-      res.status = sc;
-      res.message = std::string("robust: ") + std::string(statusName(sc)) +
-                    " while building the roadmap at " + std::to_string(level) + " cells per side";
-      return res;
-    }
+  // 2. Roadmap / separation proof. First the base resolution's flood fill (cheap on coarse
+  //    grids: an enclosed start or goal is answered before any search runs), then the
+  //    lattice search at the base resolution and its neighbours in parallel: each resolution
+  //    closes different narrow gaps, so their shortened corridors can lie in different
+  //    homotopy classes; the shortest wins (ties: the lower resolution). Then refinement.
+  auto stopResult = [&](StatusCode sc, const std::string& where) {
+    res.status = sc;
+    res.message = std::string("robust: ") + std::string(statusName(sc)) + " " + where;
+    return res;
+  };
+  auto proved = [&](SeparationProof& proof) {
+    res.status = StatusCode::NoPath;
+    res.message = std::move(proof.reason);
+    return res;
+  };
+  const int base = baseResolution(space);
+  bool base_proof_done = false;
+  for (int level = base; level <= 2 * base && level <= st::kProofFirstCells; level *= 2) {
     const FreeSpaceGrid grid(space, level, st::kClearance * L);
-    // On coarse grids the flood fill is far cheaper than the lattice search (bit tests, no
-    // exact checks), so an enclosed start or goal is answered before any search runs.
-    const bool proof_first = level <= st::kProofFirstCells;
-    if (proof_first) {
-      if (SeparationProof proof = proveSeparated(grid, space, index, a, b); proof.separated) {
-        res.status = StatusCode::NoPath;
-        res.message = std::move(proof.reason);
-        return res;
+    if (SeparationProof proof = proveSeparated(grid, space, index, a, b); proof.separated) {
+      return proved(proof);
+    }
+    base_proof_done = true;
+  }
+  struct Attempt {
+    int level = 0;
+    std::optional<Polyline> roadmap;
+    Polyline corridor;
+    StatusCode stop_code = StatusCode::Ok;
+  };
+  std::vector<Attempt> attempts;
+  if (base / 2 >= st::kMinAlternativeCells) attempts.push_back({base / 2, {}, {}, {}});
+  attempts.push_back({base, {}, {}, {}});
+  if (base * 2 <= st::kMaxAlternativeCells) attempts.push_back({base * 2, {}, {}, {}});
+  {
+    std::vector<std::function<void()>> jobs;
+    for (Attempt& at : attempts) {
+      jobs.emplace_back([&, ptr = &at]() noexcept {
+        try {
+          const FreeSpaceGrid grid(space, ptr->level, st::kClearance * L);
+          ptr->roadmap = roadmapPath(grid, index, a, b, stop, ptr->stop_code);
+          if (ptr->roadmap) ptr->corridor = shortenPath(*ptr->roadmap, index, stop);
+        } catch (...) {
+          ptr->roadmap.reset();
+          ptr->stop_code = StatusCode::Internal;
+        }
+      });
+    }
+    executor.runAll(jobs);
+  }
+  const Attempt* best = nullptr;
+  for (const Attempt& at : attempts) {
+    if (at.stop_code == StatusCode::Internal) {
+      return stopResult(StatusCode::Internal, "roadmap search threw");
+    }
+    if (at.roadmap && (best == nullptr || polylineLength(at.corridor) <
+                                               polylineLength(best->corridor))) {
+      best = &at;
+    }
+  }
+  Attempt refined;
+  if (best == nullptr) {
+    for (const Attempt& at : attempts) {
+      if (at.stop_code != StatusCode::Ok) {
+        return stopResult(at.stop_code, "during the roadmap search at " +
+                                         std::to_string(at.level) + " cells per side");
       }
     }
-    StatusCode sc = StatusCode::Ok;
-    roadmap = roadmapPath(grid, index, a, b, stop, sc);
-    if (sc != StatusCode::Ok) {
-      res.status = sc;
-      res.message = std::string("robust: ") + std::string(statusName(sc)) +
-                    " during the roadmap search at " + std::to_string(level) + " cells per side";
-      return res;
-    }
-    if (roadmap) break;
-    if (!proof_first) {
+    if (!base_proof_done) {
+      const FreeSpaceGrid grid(space, base, st::kClearance * L);
       if (SeparationProof proof = proveSeparated(grid, space, index, a, b); proof.separated) {
-        res.status = StatusCode::NoPath;
-        res.message = std::move(proof.reason);
-        return res;
+        return proved(proof);
       }
     }
-    if (level >= st::kMaxRoadmapCells) {
-      res.status = StatusCode::Failed;
-      res.message = "robust: undecided at the finest resolution (" + std::to_string(level) +
-                    " cells per side): no roadmap path through the free cells and no separation "
-                    "proof; the free passage, if any, is narrower than the grid resolves";
-      return res;
+    for (int level = attempts.back().level * 2;; level *= 2) {
+      if (const StatusCode sc = stop.check(); sc != StatusCode::Ok) {
+        return stopResult(sc, "while refining the roadmap at " + std::to_string(level) +
+                               " cells per side");
+      }
+      const FreeSpaceGrid grid(space, level, st::kClearance * L);
+      if (level <= st::kProofFirstCells) {
+        if (SeparationProof proof = proveSeparated(grid, space, index, a, b); proof.separated) {
+          return proved(proof);
+        }
+      }
+      refined.level = level;
+      refined.roadmap = roadmapPath(grid, index, a, b, stop, refined.stop_code);
+      if (refined.stop_code != StatusCode::Ok) {
+        return stopResult(refined.stop_code,
+                       "during the roadmap search at " + std::to_string(level) + " cells per side");
+      }
+      if (refined.roadmap) {
+        refined.corridor = shortenPath(*refined.roadmap, index, stop);
+        best = &refined;
+        break;
+      }
+      if (level > st::kProofFirstCells) {
+        if (SeparationProof proof = proveSeparated(grid, space, index, a, b); proof.separated) {
+          return proved(proof);
+        }
+      }
+      if (level >= st::kMaxRoadmapCells) {
+        res.status = StatusCode::Failed;
+        res.message = "robust: undecided at the finest resolution (" + std::to_string(level) +
+                      " cells per side): no roadmap path through the free cells and no "
+                      "separation proof; the free passage, if any, is narrower than the grid "
+                      "resolves";
+        return res;
+      }
     }
   }
 
@@ -126,7 +193,8 @@ PlanResult planRobust(const PreparedMap& map, const PlanRequest& request,
   //    are lattice nodes (cell centres, off the obstacles) and its edges are exactly free,
   //    so a failed leg can always be subdivided at an intermediate roadmap vertex and, as a
   //    last resort, replaced by its roadmap sub-polyline.
-  const Polyline& rm = *roadmap;
+  const Polyline& rm = *best->roadmap;
+  const Polyline& corridor = best->corridor;
   struct Piece {
     std::size_t i, j;  // roadmap vertex indices, i < j
     int depth;
@@ -197,7 +265,6 @@ PlanResult planRobust(const PreparedMap& map, const PlanRequest& request,
   for (const auto& [first, curve] : pieces) {
     assembled.insert(assembled.end(), curve.begin() + 1, curve.end());
   }
-  const Polyline corridor = shortenPath(rm, index, stop);
 
   // 4. Final shortening; keep the shorter of it and the corridor (both exactly free).
   Polyline final_path = shortenPath(assembled, index, stop);

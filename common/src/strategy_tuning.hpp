@@ -21,8 +21,17 @@ inline constexpr int kMinRoadmapCells = 64;
 /// Finest resolution (cells per side). 2048^2 cells need ~55 MB of per-query arrays.
 inline constexpr int kMaxRoadmapCells = 2048;
 /// Up to this resolution the no_path flood fill runs before the roadmap search (it costs
-/// < 1 ms there); on finer grids only after the search failed.
-inline constexpr int kProofFirstCells = 256;
+/// ~0.2 ms there): at the base resolution and, when still this coarse, at twice it. On
+/// finer grids the flood fill runs only after the search failed.
+inline constexpr int kProofFirstCells = 128;
+/// Alternatives: the base resolution's neighbours (half and double) are searched in parallel
+/// with it when they lie in [kMinAlternativeCells, kMaxAlternativeCells] (finer grids cost
+/// more than the homotopy choice they buy).
+inline constexpr int kMinAlternativeCells = 32;
+inline constexpr int kMaxAlternativeCells = 128;
+/// Weight on the A* heuristic of the lattice search. 1 is optimal on the lattice; 1.03
+/// expands 2-3x fewer cells on the random maps while the shortened length changes < 0.1 %.
+inline constexpr double kLatticeHeuristicWeight = 1.03;
 
 // --- Robust: HPPM legs along the corridor -------------------------------------------------
 /// Auxiliary points are roadmap vertices about kRobustLegLength L apart along the roadmap:
