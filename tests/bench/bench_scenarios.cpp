@@ -340,6 +340,14 @@ std::string cpuModel() {
   return "unknown";
 }
 
+/// The 1-minute load average (other processes compete for the cores; times depend on it).
+std::string loadAverage() {
+  std::ifstream in("/proc/loadavg");
+  std::string one;
+  in >> one;
+  return one.empty() ? "unknown" : one;
+}
+
 std::string compilerName() {
 #if defined(__clang__)
   return std::string("clang ") + __clang_version__;
@@ -612,6 +620,7 @@ int main(int argc, char** argv) {
   initOmpl(kOmplSeed);
 #endif
   addContext();
+  const std::string load_before = loadAverage();
   registerAll();
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
@@ -621,7 +630,8 @@ int main(int argc, char** argv) {
   header << "\n## Scenario benchmark\n\n"
          << "Machine: " << cpuModel() << ", " << std::thread::hardware_concurrency()
          << " hardware threads; " << compilerName() << ", " << HPPM_BENCH_BUILD_TYPE
-         << " build.\n"
+         << " build. Load average (1 min) " << load_before << " at start, " << loadAverage()
+         << " at end.\n"
          << "Config: " << configText() << ".\n"
          << "success = solved / solvable queries; valid = paths passing the benchmark's own "
             "exact re-validation / paths returned; times over all queries of the family "
