@@ -201,7 +201,11 @@ PlanResult planRobust(const PreparedMap& map, const PlanRequest& request,
   };
   std::vector<Piece> pending;
   {
-    const double leg_len = st::kRobustLegLength * L;
+    const double area = std::max(space.bounds.width() * space.bounds.height(), 1e-300);
+    const double density = static_cast<double>(space.circles.size()) / area;
+    const double side = density > 0.0 ? std::sqrt(st::kLegTargetObstacles / density) : L;
+    const double leg_len = std::clamp(side / (1.0 + 2.0 * st::kLegMarginFactor),
+                                      st::kRobustMinLegLength * L, st::kRobustMaxLegLength * L);
     std::size_t i = 0;
     double acc = 0.0;
     for (std::size_t k = 1; k < rm.size(); ++k) {

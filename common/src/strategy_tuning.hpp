@@ -34,12 +34,17 @@ inline constexpr int kMaxAlternativeCells = 128;
 inline constexpr double kLatticeHeuristicWeight = 1.03;
 
 // --- Robust: HPPM legs along the corridor -------------------------------------------------
-/// Auxiliary points are roadmap vertices about kRobustLegLength L apart along the roadmap:
-/// short legs have small local maps (cheap field) and rarely need subdivision.
-inline constexpr double kRobustLegLength = 0.1;
+/// Auxiliary points are roadmap vertices about one leg length apart along the roadmap. The
+/// leg length is chosen so that a local map holds about kLegTargetObstacles circles (at the
+/// map's mean density), within [kRobustMinLegLength, kRobustMaxLegLength] L: the field costs
+/// O(obstacles) per evaluation, so many small local maps are cheaper than a few big ones,
+/// and short legs rarely need subdivision.
+inline constexpr double kLegTargetObstacles = 60.0;
+inline constexpr double kRobustMinLegLength = 0.01;
+inline constexpr double kRobustMaxLegLength = 0.1;
 /// Region-of-interest margin of a leg: kLegMarginFactor |leg| + kLegMarginAbs L.
 inline constexpr double kLegMarginFactor = 0.3;
-inline constexpr double kLegMarginAbs = 0.01;
+inline constexpr double kLegMarginAbs = 0.003;
 /// Step limit of one leg: a leg of 0.1 L needs a few dozen steps; a curve that needs far
 /// more is wandering, and the leg is subdivided instead.
 inline constexpr std::uint32_t kRobustLegMaxSteps = 600;

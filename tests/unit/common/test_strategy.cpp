@@ -180,6 +180,33 @@ TEST(RobustStrategy, EnclosedSolvable) {
   checkFamily("enclosed-s1", Strategy::Robust, 1.2, 1.0);
 }
 
+TEST(RobustStrategy, ScaledMapWithRobotRadius) {
+  // The same scenario in metres, shifted, with a robot disk: strategies work in any frame.
+  const Family& f = family("paper-200-s1");
+  Map m = f.map->map();
+  const double s = 40.0;
+  const Vec2 off{-12.0, 7.5};
+  m.bounds = {off + s * m.bounds.min, off + s * m.bounds.max};
+  m.robot_radius = 0.1;
+  for (Circle& c : m.circles) c = {off.x + s * c.x, off.y + s * c.y, s * c.r - 0.1};
+  auto pm = PreparedMap::build(m);
+  ASSERT_TRUE(pm.isOk()) << pm.status().toString();
+  WorkerPool pool(2);
+  for (std::size_t q = 0; q < 6; ++q) {
+    const Vec2 a = off + s * f.queries.queries[q].start, b = off + s * f.queries.queries[q].goal;
+    // Keep the end points inside the shrunk bounds.
+    auto inside = [&](Vec2 p) {
+      return Vec2{std::clamp(p.x, m.bounds.min.x + 0.1, m.bounds.max.x - 0.1),
+                  std::clamp(p.y, m.bounds.min.y + 0.1, m.bounds.max.y - 0.1)};
+    };
+    PlanRequest req{inside(a), inside(b), {}};
+    const PlanResult r = plan(*pm.value(), req, {}, pool);
+    ASSERT_EQ(r.status, StatusCode::Ok) << "query " << q << ": " << r.message;
+    EXPECT_TRUE(validatePath(pm.value()->space(), r.path, req.start, req.goal).isOk());
+    EXPECT_LE(r.length, 1.2 * s * f.optimum[q] + 1.0) << "query " << q;
+  }
+}
+
 TEST(RobustStrategy, IsTheDefault) {
   EXPECT_EQ(PlannerOptions{}.strategy, Strategy::Robust);
 }
