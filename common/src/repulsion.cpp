@@ -143,8 +143,6 @@ std::vector<double> obstacleRepulsions(std::span<const Circle> circles, Vec2 a, 
   std::vector<double> lo(n, std::numeric_limits<double>::infinity());
   std::vector<double> hi(n, -std::numeric_limits<double>::infinity());
   std::vector<double> wall_sign(n, 0.0);
-  std::array<double, 4> wall_p{};
-  if (confine != nullptr) wall_p = wallRepulsions(*confine, a, b, overrides);
   for (std::size_t i = 0; i < n; ++i) {
     const Circle& c = circles[i];
     const double side = signedSide(a, b, {c.x, c.y});
@@ -152,12 +150,15 @@ std::vector<double> obstacleRepulsions(std::span<const Circle> circles, Vec2 a, 
     lo[k] = std::min(lo[k], side - c.r);
     hi[k] = std::max(hi[k], side + c.r);
     if (confine != nullptr && wall_sign[k] == 0.0) {
-      // Order bottom, right, top, left (confiningWalls()).
+      // A circle reaching outside the rectangle touches the wall piece there (legWalls()),
+      // whose sign is the side of the line AB at that point of the boundary.
+      const Vec2 touch[4] = {{c.x, confine->min.y}, {confine->max.x, c.y},
+                             {c.x, confine->max.y}, {confine->min.x, c.y}};
       const bool touches[4] = {c.y - c.r <= confine->min.y, c.x + c.r >= confine->max.x,
                                c.y + c.r >= confine->max.y, c.x - c.r <= confine->min.x};
       for (int j = 0; j < 4; ++j) {
         if (touches[j]) {
-          wall_sign[k] = wall_p[j] < 0.0 ? -1.0 : 1.0;
+          wall_sign[k] = signedSide(a, b, touch[j]) < 0.0 ? -1.0 : 1.0;
           break;
         }
       }
@@ -206,11 +207,76 @@ std::array<double, 4> wallRepulsions(const Bounds& rect, Vec2 a, Vec2 b,
   return p;
 }
 
+std::vector<SuperellipseWall> legWalls(const Bounds& rect, Vec2 a, Vec2 b,
+                                       const RepulsionOverrides& overrides) {
+  const double s = linearScale(a, b);
+  const double len = distance(a, b);
+  const double size = std::max(rect.width(), rect.height());
+  const double gap = tuning::kWallGap * size;
+  const double t = tuning::kWallHalfThickness * size;
+  const double over = tuning::kWallCornerOverlap * size;
+  const double e = tuning::kWallSplitOverlap * size;
+  const double dx = b.x - a.x, dy = b.y - a.y;
+  std::vector<SuperellipseWall> walls;
+  walls.reserve(6);
+  // One side: the face runs along `axis` (0: x, 1: y) at `level`, from lo to hi; `outward`
+  // is +1 / -1 for the side of the rectangle the wall lies on.
+  auto side = [&](int axis, double level, double lo, double hi, double outward) {
+    // Where the infinite line AB crosses this side's supporting line, if it does.
+    double cut = std::numeric_limits<double>::quiet_NaN();
+    const double da = axis == 0 ? dy : dx;  // motion across the side
+    if (da != 0.0) {
+      const double u = (level - (axis == 0 ? a.y : a.x)) / da;
+      cut = axis == 0 ? a.x + u * dx : a.y + u * dy;
+    }
+    std::vector<std::pair<double, double>> pieces;
+    if (cut > lo + e && cut < hi - e) {
+      pieces = {{lo, cut + e}, {cut - e, hi}};
+    } else {
+      pieces = {{lo, hi}};
+    }
+    for (auto [p0, p1] : pieces) {
+      const double mid = 0.5 * (p0 + p1);
+      const double half = 0.5 * (p1 - p0);
+      // The face midpoint of a piece lies on one side of AB (pieces end at the crossing).
+      const double face_mid = 0.5 * (std::max(p0, axis == 0 ? rect.min.x : rect.min.y) +
+                                     std::min(p1, axis == 0 ? rect.max.x : rect.max.y));
+      const Vec2 probe = axis == 0 ? Vec2{face_mid, level} : Vec2{level, face_mid};
+      SuperellipseWall w;
+      w.eta = tuning::kWallEta;
+      if (axis == 0) {
+        w.centre = {mid, level + outward * (gap + t)};
+        w.alpha = half;
+        w.beta = t;
+      } else {
+        w.centre = {level + outward * (gap + t), mid};
+        w.alpha = t;
+        w.beta = half;
+      }
+      double mag = overrides.wall;
+      if (!(mag > 0.0)) {
+        SuperellipseWall unit = w;
+        unit.p = 1.0;
+        const ObstacleField one({}, {}, std::span<const SuperellipseWall>(&unit, 1));
+        mag = capForEndpoints(tuning::kWallRepulsionGain * s, one.evaluate(a).min_c,
+                              one.evaluate(b).min_c, s * len);
+      }
+      w.p = (signedSide(a, b, probe) < 0.0 ? -1.0 : 1.0) * mag;
+      walls.push_back(w);
+    }
+  };
+  side(0, rect.min.y, rect.min.x - over, rect.max.x + over, -1.0);  // bottom
+  side(1, rect.max.x, rect.min.y - over, rect.max.y + over, +1.0);  // right
+  side(0, rect.max.y, rect.min.x - over, rect.max.x + over, +1.0);  // top
+  side(1, rect.min.x, rect.min.y - over, rect.max.y + over, -1.0);  // left
+  return walls;
+}
+
 ObstacleField makeLegField(std::span<const Circle> circles, const Bounds* confine, Vec2 a,
                            Vec2 b, const RepulsionOverrides& overrides) {
   const std::vector<double> p = obstacleRepulsions(circles, a, b, overrides, confine);
   if (confine == nullptr) return ObstacleField(circles, p);
-  const auto walls = confiningWalls(*confine, wallRepulsions(*confine, a, b, overrides));
+  const std::vector<SuperellipseWall> walls = legWalls(*confine, a, b, overrides);
   return ObstacleField(circles, p, walls);
 }
 

@@ -38,7 +38,15 @@ std::vector<double> obstacleRepulsions(std::span<const Circle> circles, Vec2 a, 
 std::array<double, 4> wallRepulsions(const Bounds& rect, Vec2 a, Vec2 b,
                                      const RepulsionOverrides& overrides);
 
-/// The field of one leg: the given circles with the rule's repulsions, confined by four
+/// The walls of one leg confining `rect`: the four sides of confiningWalls(), but a side that
+/// the (infinite) line AB crosses is split at the crossing into two pieces (overlapping by
+/// tuning::kWallSplitOverlap), so every piece is signed by the side of AB it lies on and
+/// repels the curve toward AB everywhere; the + / - junctions sit where AB leaves the
+/// rectangle, beyond A and beyond B, where the curve does not go. 4 to 6 walls.
+std::vector<SuperellipseWall> legWalls(const Bounds& rect, Vec2 a, Vec2 b,
+                                       const RepulsionOverrides& overrides);
+
+/// The field of one leg (prefer this to assembling one by hand): the given circles with the rule's repulsions, confined by four
 /// walls around `confine` when it is given.
 ObstacleField makeLegField(std::span<const Circle> circles, const Bounds* confine, Vec2 a,
                            Vec2 b, const RepulsionOverrides& overrides);

@@ -15,6 +15,7 @@
 #include <cstdio>
 #include <string>
 
+#include "hppm/common/path_validator.hpp"
 #include "hppm/common/tuning.hpp"
 
 namespace hppm::common {
@@ -363,16 +364,29 @@ TrackResult trackCurve(const ObstacleField& field, Vec2 start, Vec2 goal,
           if (dot3(t_next, t) < 0.0) t_next = {-t_next[0], -t_next[1], -t_next[2]};
           if (dot3(t_next, t) < tuning::kMinTangentCos) f = Failure::Turn;
         }
-        // lambda = 1 crossing near B: land exactly on B.
+        // Reaching B: land exactly on it. Either the chord crosses lambda = 1, or it passes
+        // close to B (the curve can touch lambda = 1 near B and cross it twice within one
+        // step, which no sign test sees). Newton on (f1, f2) = 0 decides whether the root
+        // there is B or another intersection of the curve with L1.
         if (f == Failure::None) {
           const double g0 = cur.z[2] - len;
           const double g1 = next.z[2] - len;
-          if ((g0 < 0.0) != (g1 < 0.0) || g1 == 0.0) {
-            const double u = g0 / (g0 - g1);
-            const double ix = cur.z[0] + u * (next.z[0] - cur.z[0]);
-            const double iy = cur.z[1] + u * (next.z[1] - cur.z[1]);
-            if (tr.landsOnGoal(ix, iy)) {
-              if (field.segmentFree({cur.z[0], cur.z[1]}, goal)) {
+          const Vec2 c0{cur.z[0], cur.z[1]}, c1{next.z[0], next.z[1]};
+          const bool crosses = (g0 < 0.0) != (g1 < 0.0) || g1 == 0.0;
+          const double near2 = segmentPointDistanceSquared(c0, c1, goal);
+          const double chord2 = (c1.x - c0.x) * (c1.x - c0.x) + (c1.y - c0.y) * (c1.y - c0.y);
+          if (crosses || near2 <= 0.25 * chord2) {
+            bool at_goal;
+            if (crosses) {
+              const double u = g0 / (g0 - g1);
+              at_goal = tr.landsOnGoal(cur.z[0] + u * (next.z[0] - cur.z[0]),
+                                       cur.z[1] + u * (next.z[1] - cur.z[1]));
+            } else {
+              // Passing B within half a chord with lambda ~ 1: B is on this curve.
+              at_goal = std::abs(g1) < 0.5 * r + std::sqrt(chord2);
+            }
+            if (at_goal) {
+              if (field.segmentFree(c0, goal)) {
                 landed = true;
               } else {
                 f = Failure::ChordBlocked;

@@ -134,19 +134,26 @@ TEST(Tracker, GoesRoundAnObstacleOnTheLine) {
 }
 
 TEST(Tracker, TangentOrientationTurnsLambdaBackAroundObstacles) {
-  // An obstacle just ahead of A forces a turning point of lambda: lambda must decrease for a
-  // while (the orientation is kept continuous, never re-picked from lambda).
+  // A barrier of overlapping circles across AB: going round its end the curve moves against
+  // grad lambda, so lambda has turning points. The orientation must stay continuous (fixed
+  // once by dlambda > 0, never re-picked from lambda) for the curve to get round.
   const Vec2 a{0.1, 0.1}, b{0.9, 0.9};
-  const std::vector<Circle> circles{{0.3, 0.3, 0.15}};
+  std::vector<Circle> circles;
+  for (double u = -0.2; u <= 0.2 + 1e-9; u += 0.02) {
+    circles.push_back({0.5 - u * std::sqrt(0.5), 0.5 + u * std::sqrt(0.5), 0.015});
+  }
   const ObstacleField f = legField(circles, a, b);
   TrackOptions opt;
   opt.keep_inside = kUnit;
   const TrackResult r = trackCurve(f, a, b, opt, StopCondition{});
   ASSERT_EQ(r.status, StatusCode::Ok) << r.reason;
   EXPECT_GT(r.lambdas[1], 0.0);
-  bool decreased = false;
-  for (std::size_t i = 1; i < r.lambdas.size(); ++i) decreased |= r.lambdas[i] < r.lambdas[i - 1];
-  EXPECT_TRUE(decreased);
+  int decreasing = 0;
+  for (std::size_t i = 1; i < r.lambdas.size(); ++i) decreasing += r.lambdas[i] < r.lambdas[i - 1];
+  EXPECT_GT(decreasing, 5);
+  for (std::size_t i = 2; i < r.points.size(); ++i) {
+    EXPECT_GT(dot(r.points[i] - r.points[i - 1], r.points[i - 1] - r.points[i - 2]), 0.0) << i;
+  }
   ConfigSpace space{kUnit, circles};
   EXPECT_TRUE(validatePath(space, r.points, a, b).isOk());
 }

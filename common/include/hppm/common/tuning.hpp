@@ -33,6 +33,10 @@ inline constexpr int kWallEta = 8;
 /// Walls extend past the rectangle's corners by this much (relative to the longer side) on
 /// each end, so that the four prohibited areas overlap and the corners are closed.
 inline constexpr double kWallCornerOverlap = 0.5;
+/// A side crossed by the line AB is split there into two oppositely signed pieces that
+/// overlap by this much (relative to the longer side) on each side of the crossing, so
+/// their rounded ends leave no slit to the outside.
+inline constexpr double kWallSplitOverlap = 0.05;
 
 // ---------------------------------------------------------------------------------------
 // Repulsion rule (repulsion.cpp). |p_i| = kObstacleRepulsionGain * s * r_i^3, where s is the
