@@ -14,9 +14,13 @@ inline double clockSeconds(clockid_t id) {
 }
 
 /// CPU time of the calling thread, seconds.
-inline double threadCpuSeconds() { return clockSeconds(CLOCK_THREAD_CPUTIME_ID); }
+inline double threadCpuSeconds() {
+  return clockSeconds(CLOCK_THREAD_CPUTIME_ID);
+}
 
 /// CPU time of the whole process (all threads), seconds.
-inline double processCpuSeconds() { return clockSeconds(CLOCK_PROCESS_CPUTIME_ID); }
+inline double processCpuSeconds() {
+  return clockSeconds(CLOCK_PROCESS_CPUTIME_ID);
+}
 
 }  // namespace hppm::bench

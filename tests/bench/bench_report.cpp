@@ -103,7 +103,8 @@ std::string pct(std::size_t a, std::size_t b) {
   if (b == 0) return "–";
   std::ostringstream o;
   o << a << "/" << b;
-  if (a != b) o << " (" << fmt("%.0f", 100.0 * static_cast<double>(a) / static_cast<double>(b)) << " %)";
+  if (a != b)
+    o << " (" << fmt("%.0f", 100.0 * static_cast<double>(a) / static_cast<double>(b)) << " %)";
   return o.str();
 }
 
@@ -144,8 +145,8 @@ std::string markdownReport(const std::vector<RowResult>& rows, const std::string
       } else if (q.solvable && !q.ok) {
         what = q.status + (q.message.empty() ? "" : ": " + q.message);
       } else if (!q.solvable && r.can_prove_no_path && !q.no_path) {
-        what = "unsolvable query answered " + q.status +
-               (q.message.empty() ? "" : ": " + q.message);
+        what =
+            "unsolvable query answered " + q.status + (q.message.empty() ? "" : ": " + q.message);
       } else if (!q.deterministic) {
         what = "path differs between rounds (not deterministic)";
       } else if (!q.note.empty()) {

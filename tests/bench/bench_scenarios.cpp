@@ -65,8 +65,7 @@ double elapsedMs(Clock::time_point a, Clock::time_point b) {
 }
 
 std::string hppmLabel(Strategy s, unsigned threads) {
-  return "hppm " + std::string(common::strategyName(s)) + " (" + std::to_string(threads) +
-         " thr)";
+  return "hppm " + std::string(common::strategyName(s)) + " (" + std::to_string(threads) + " thr)";
 }
 
 /// Re-validates an ok path with the benchmark's own checker; reports violations loudly.
@@ -205,11 +204,11 @@ double measureHppmReferenceMs(std::size_t fi) {
     const double cpu0 = processCpuSeconds();
     const auto t0 = Clock::now();
     common::plan(*g_prepared[fi], {f.queries[q].start, f.queries[q].goal, options},
-                 common::StopCondition::after(std::chrono::milliseconds(
-                     static_cast<long>(g_config.hppm_deadline_ms))),
+                 common::StopCondition::after(
+                     std::chrono::milliseconds(static_cast<long>(g_config.hppm_deadline_ms))),
                  pool);
-    const double t = g_config.cpu_clock ? 1000.0 * (processCpuSeconds() - cpu0)
-                                        : elapsedMs(t0, Clock::now());
+    const double t =
+        g_config.cpu_clock ? 1000.0 * (processCpuSeconds() - cpu0) : elapsedMs(t0, Clock::now());
     all.push_back(t);
     if (f.optimal[q]) solvable.push_back(t);
   }
@@ -302,8 +301,8 @@ void benchOmplBudget(benchmark::State& state, std::size_t fi, OmplPlanner planne
     std::atomic<std::size_t> next{0};
     auto work = [&] {
       for (std::size_t q; (q = next.fetch_add(1)) < n;) {
-        results[q] = solveOmpl(*f.checker, f.queries[q].start, f.queries[q].goal, planner,
-                               budget, false, g_config.cpu_clock);
+        results[q] = solveOmpl(*f.checker, f.queries[q].start, f.queries[q].goal, planner, budget,
+                               false, g_config.cpu_clock);
       }
     };
     std::vector<std::thread> pool;
@@ -360,8 +359,8 @@ std::string compilerName() {
 
 std::string configText() {
   std::ostringstream o;
-  o << "queries/family=" << (g_config.max_queries == 0 ? std::string("all")
-                                                      : std::to_string(g_config.max_queries))
+  o << "queries/family="
+    << (g_config.max_queries == 0 ? std::string("all") : std::to_string(g_config.max_queries))
     << ", hppm rounds=" << g_config.rounds << ", hppm deadline=" << g_config.hppm_deadline_ms
     << " ms, clock=" << (g_config.cpu_clock ? "cpu" : "wall");
 #ifdef HPPM_BENCH_WITH_OMPL
@@ -370,7 +369,8 @@ std::string configText() {
     for (std::size_t i = 0; i < g_config.budgets_s.size(); ++i) {
       o << (i ? "," : "") << g_config.budgets_s[i];
     }
-    o << " s + 10x hppm (cap " << g_config.ten_x_cap_s << " s), RRTConnect cap=" << g_config.rrtconnect_timeout_s
+    o << " s + 10x hppm (cap " << g_config.ten_x_cap_s
+      << " s), RRTConnect cap=" << g_config.rrtconnect_timeout_s
       << " s, OMPL threads=" << g_config.ompl_threads << " (PRM* 1), seed=" << kOmplSeed;
   }
 #endif
@@ -478,22 +478,21 @@ std::string comparisonReport(const std::vector<RowResult>& rows) {
       }
       char buf[512];
       if (vs_first) {
-        std::snprintf(buf, sizeof buf,
-                      "- %s: hppm robust median %.3f ms vs RRTConnect first path %.3f ms "
-                      "(%.1fx); hppm faster on %zu/%zu queries both solved; RRTConnect solved "
-                      "%zu/%zu\n",
-                      f.name.c_str(), hs.median_solvable_ms, os.median_solvable_ms,
-                      hs.median_solvable_ms > 0 ? os.median_solvable_ms / hs.median_solvable_ms
-                                                : 0.0,
-                      hppm_better, both, os.solved, os.solvable);
+        std::snprintf(
+            buf, sizeof buf,
+            "- %s: hppm robust median %.3f ms vs RRTConnect first path %.3f ms "
+            "(%.1fx); hppm faster on %zu/%zu queries both solved; RRTConnect solved "
+            "%zu/%zu\n",
+            f.name.c_str(), hs.median_solvable_ms, os.median_solvable_ms,
+            hs.median_solvable_ms > 0 ? os.median_solvable_ms / hs.median_solvable_ms : 0.0,
+            hppm_better, both, os.solved, os.solvable);
       } else {
         std::snprintf(buf, sizeof buf,
                       "- %s: hppm robust median len/opt %s vs %s %s (solved %zu/%zu); hppm "
                       "shorter on %zu/%zu queries both solved\n",
-                      f.name.c_str(),
-                      ratioText(hs.median_ratio).c_str(), r.planner.c_str(),
-                      ratioText(os.median_ratio).c_str(),
-                      os.solved, os.solvable, hppm_better, both);
+                      f.name.c_str(), ratioText(hs.median_ratio).c_str(), r.planner.c_str(),
+                      ratioText(os.median_ratio).c_str(), os.solved, os.solvable, hppm_better,
+                      both);
       }
       md << buf;
     }
@@ -536,8 +535,7 @@ std::string targetsReport(const std::vector<RowResult>& rows) {
     const auto hppm = g_store.find(f.name, hppmLabel(Strategy::Robust, 2));
     if (!hppm) continue;
     const RowSummary s = summarize(*hppm);
-    std::snprintf(buf, sizeof buf, "%s: %zu/%zu paths valid", f.name.c_str(), s.valid,
-                  s.ok_total);
+    std::snprintf(buf, sizeof buf, "%s: %zu/%zu paths valid", f.name.c_str(), s.valid, s.ok_total);
     line(s.valid == s.ok_total, buf);
     if (s.solvable > 0) {
       const double rate = static_cast<double>(s.solved) / static_cast<double>(s.solvable);
@@ -554,8 +552,7 @@ std::string targetsReport(const std::vector<RowResult>& rows) {
                     "solvable answered no_path",
                     f.name.c_str(), s.no_path_correct, s.unsolvable, s.no_path_worst_ms,
                     s.no_path_wrong);
-      line(s.no_path_correct == s.unsolvable && s.no_path_worst_ms <= 10.0 &&
-               s.no_path_wrong == 0,
+      line(s.no_path_correct == s.unsolvable && s.no_path_worst_ms <= 10.0 && s.no_path_wrong == 0,
            buf);
     }
     const double limit_ms = f.name.rfind("paper-2000", 0) == 0    ? 5.0
@@ -570,15 +567,17 @@ std::string targetsReport(const std::vector<RowResult>& rows) {
       if (r.family != f.name || s.solvable == 0) continue;
       const RowSummary os = summarize(r);
       if (r.planner == "RRTConnect (first path)") {
-        std::snprintf(buf, sizeof buf, "%s: faster than RRTConnect to a first path (median %.3f "
+        std::snprintf(buf, sizeof buf,
+                      "%s: faster than RRTConnect to a first path (median %.3f "
                       "vs %.3f ms over the solvable queries)",
                       f.name.c_str(), s.median_solvable_ms, os.median_solvable_ms);
         line(s.median_solvable_ms < os.median_solvable_ms, buf);
       } else if (r.planner.find("10x hppm") != std::string::npos) {
         // A planner that solved nothing reached no length: hppm is shorter if it solved any.
-        const bool shorter = s.median_ratio &&
-                             (!os.median_ratio || *s.median_ratio < *os.median_ratio);
-        std::snprintf(buf, sizeof buf, "%s: shorter than %s (median len/opt %s vs %s, it "
+        const bool shorter =
+            s.median_ratio && (!os.median_ratio || *s.median_ratio < *os.median_ratio);
+        std::snprintf(buf, sizeof buf,
+                      "%s: shorter than %s (median len/opt %s vs %s, it "
                       "solved %zu/%zu)",
                       f.name.c_str(), r.planner.c_str(), ratioText(s.median_ratio).c_str(),
                       ratioText(os.median_ratio).c_str(), os.solved, os.solvable);
@@ -649,8 +648,8 @@ int main(int argc, char** argv) {
   }
   const std::string targets = targetsReport(rows);
   if (!targets.empty()) {
-    report += "\nIssue #4 targets, hppm robust (2 thr) (times depend on machine load):\n\n" +
-              targets;
+    report +=
+        "\nIssue #4 targets, hppm robust (2 thr) (times depend on machine load):\n\n" + targets;
   }
   std::cout << report << std::flush;
   if (!g_config.markdown_path.empty()) {

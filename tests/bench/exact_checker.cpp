@@ -52,7 +52,8 @@ ExactChecker::ExactChecker(common::Bounds bounds, std::vector<Circle> circles)
   double mean_r = 0.0;
   for (const Circle& c : circles_) mean_r += c.r;
   if (!circles_.empty()) mean_r /= static_cast<double>(circles_.size());
-  const double by_density = std::sqrt(w * h / static_cast<double>(std::max<std::size_t>(1, circles_.size())));
+  const double by_density =
+      std::sqrt(w * h / static_cast<double>(std::max<std::size_t>(1, circles_.size())));
   cell_ = std::max({by_density, 2.0 * mean_r, std::max(w, h) / 1024.0});
   nx_ = std::max(1, static_cast<int>(std::ceil(w / cell_)));
   ny_ = std::max(1, static_cast<int>(std::ceil(h / cell_)));
@@ -80,7 +81,8 @@ ExactChecker::ExactChecker(common::Bounds bounds, std::vector<Circle> circles)
     int x0, x1, y0, y1;
     box(circles_[k], x0, x1, y0, y1);
     for (int iy = y0; iy <= y1; ++iy)
-      for (int ix = x0; ix <= x1; ++ix) cell_items_[counts[static_cast<std::size_t>(iy) * nx_ + ix]++] = k;
+      for (int ix = x0; ix <= x1; ++ix)
+        cell_items_[counts[static_cast<std::size_t>(iy) * nx_ + ix]++] = k;
   }
 }
 
@@ -187,8 +189,7 @@ double ExactChecker::firstContact(Vec2 a, Vec2 b) const {
   return hit ? t_min : 1.0;
 }
 
-std::string ExactChecker::validatePath(const common::Polyline& path, Vec2 start,
-                                       Vec2 goal) const {
+std::string ExactChecker::validatePath(const common::Polyline& path, Vec2 start, Vec2 goal) const {
   std::ostringstream why;
   why.precision(17);
   if (path.size() < 2) {

@@ -21,7 +21,7 @@ namespace hppm::bench {
 /// Uniform-grid index over circles for exact free-space queries. Immutable after
 /// construction; thread-safe to share between threads.
 class ExactChecker {
-public:
+ public:
   /// Builds the grid over `bounds` (the configuration-space bounds) for `circles` (already
   /// grown by the robot radius). Cell size follows the circle density.
   ExactChecker(common::Bounds bounds, std::vector<common::Circle> circles);
@@ -46,7 +46,7 @@ public:
   const common::Bounds& bounds() const { return bounds_; }
   std::size_t circleCount() const { return circles_.size(); }
 
-private:
+ private:
   template <typename Visit>
   bool forEachCellOnSegment(common::Vec2 a, common::Vec2 b, Visit&& visit) const;
   int cellX(double x) const;

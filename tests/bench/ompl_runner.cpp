@@ -1,13 +1,5 @@
 #include "ompl_runner.hpp"
 
-#include "bench_clock.hpp"
-
-#include <pthread.h>
-
-#include <algorithm>
-#include <chrono>
-#include <memory>
-
 #include <ompl/base/MotionValidator.h>
 #include <ompl/base/StateValidityChecker.h>
 #include <ompl/base/objectives/PathLengthOptimizationObjective.h>
@@ -21,6 +13,13 @@
 #include <ompl/geometric/planners/rrt/RRTstar.h>
 #include <ompl/util/Console.h>
 #include <ompl/util/RandomNumbers.h>
+#include <pthread.h>
+
+#include <algorithm>
+#include <chrono>
+#include <memory>
+
+#include "bench_clock.hpp"
 
 namespace hppm::bench {
 
@@ -36,19 +35,19 @@ common::Vec2 toVec(const ob::State* s) {
 
 /// Exact point-vs-circle test (and bounds) through the uniform grid.
 class ExactStateValidity final : public ob::StateValidityChecker {
-public:
+ public:
   ExactStateValidity(const ob::SpaceInformationPtr& si, const ExactChecker& checker)
       : ob::StateValidityChecker(si), checker_(checker) {}
   bool isValid(const ob::State* state) const override { return checker_.pointFree(toVec(state)); }
 
-private:
+ private:
   const ExactChecker& checker_;
 };
 
 /// Exact segment-vs-circle motion validation: the segment's distance to every nearby centre,
 /// not samples along it.
 class ExactMotionValidator final : public ob::MotionValidator {
-public:
+ public:
   ExactMotionValidator(const ob::SpaceInformationPtr& si, const ExactChecker& checker)
       : ob::MotionValidator(si), checker_(checker) {}
 
@@ -80,7 +79,7 @@ public:
     return false;
   }
 
-private:
+ private:
   const ExactChecker& checker_;
 };
 
@@ -95,10 +94,14 @@ common::Polyline toPolyline(const og::PathGeometric& path) {
 
 const char* omplPlannerName(OmplPlanner p) {
   switch (p) {
-    case OmplPlanner::RRTConnect: return "RRTConnect";
-    case OmplPlanner::RRTstar: return "RRT*";
-    case OmplPlanner::BITstar: return "BIT*";
-    case OmplPlanner::PRMstar: return "PRM*";
+    case OmplPlanner::RRTConnect:
+      return "RRTConnect";
+    case OmplPlanner::RRTstar:
+      return "RRT*";
+    case OmplPlanner::BITstar:
+      return "BIT*";
+    case OmplPlanner::PRMstar:
+      return "PRM*";
   }
   return "?";
 }
@@ -139,10 +142,18 @@ OmplOutcome solveOmpl(const ExactChecker& checker, common::Vec2 start, common::V
   ss.setOptimizationObjective(std::make_shared<ob::PathLengthOptimizationObjective>(si));
 
   switch (planner) {
-    case OmplPlanner::RRTConnect: ss.setPlanner(std::make_shared<og::RRTConnect>(si)); break;
-    case OmplPlanner::RRTstar: ss.setPlanner(std::make_shared<og::RRTstar>(si)); break;
-    case OmplPlanner::BITstar: ss.setPlanner(std::make_shared<og::BITstar>(si)); break;
-    case OmplPlanner::PRMstar: ss.setPlanner(std::make_shared<og::PRMstar>(si)); break;
+    case OmplPlanner::RRTConnect:
+      ss.setPlanner(std::make_shared<og::RRTConnect>(si));
+      break;
+    case OmplPlanner::RRTstar:
+      ss.setPlanner(std::make_shared<og::RRTstar>(si));
+      break;
+    case OmplPlanner::BITstar:
+      ss.setPlanner(std::make_shared<og::BITstar>(si));
+      break;
+    case OmplPlanner::PRMstar:
+      ss.setPlanner(std::make_shared<og::PRMstar>(si));
+      break;
   }
   ss.setup();
 
@@ -157,9 +168,8 @@ OmplOutcome solveOmpl(const ExactChecker& checker, common::Vec2 start, common::V
   if (cpu_clock) {
     const auto wall_stop = t0 + std::chrono::duration_cast<Clock::duration>(
                                     std::chrono::duration<double>(5.0 * budget_s + 1.0));
-    status = ss.solve(ob::PlannerTerminationCondition([=] {
-      return clockSeconds(cpu_id) - cpu0 >= budget_s || Clock::now() >= wall_stop;
-    }));
+    status = ss.solve(ob::PlannerTerminationCondition(
+        [=] { return clockSeconds(cpu_id) - cpu0 >= budget_s || Clock::now() >= wall_stop; }));
   } else {
     status = ss.solve(budget_s);
   }

@@ -19,13 +19,13 @@ const char* omplPlannerName(OmplPlanner p);
 
 /// Outcome of one OMPL solve.
 struct OmplOutcome {
-  bool exact = false;         ///< an exact solution was found (approximate ones do not count)
-  double solve_ms = 0.0;      ///< wall time of solve() (setup excluded)
-  double solve_cpu_ms = 0.0;  ///< CPU time of the calling thread during solve()
-  common::Polyline path;      ///< the solution as returned (empty when !exact)
-  double simplify_ms = 0.0;   ///< wall time of PathSimplifier::simplifyMax (when requested)
+  bool exact = false;           ///< an exact solution was found (approximate ones do not count)
+  double solve_ms = 0.0;        ///< wall time of solve() (setup excluded)
+  double solve_cpu_ms = 0.0;    ///< CPU time of the calling thread during solve()
+  common::Polyline path;        ///< the solution as returned (empty when !exact)
+  double simplify_ms = 0.0;     ///< wall time of PathSimplifier::simplifyMax (when requested)
   common::Polyline simplified;  ///< after simplifyMax (when requested and exact)
-  std::string status;         ///< OMPL's PlannerStatus as text
+  std::string status;           ///< OMPL's PlannerStatus as text
 };
 
 /// Seeds OMPL's global RNG (call once, before any solve) and silences OMPL's info output.

@@ -1,13 +1,13 @@
 // The benchmark's own collision checker decides whether a planner's path counts as valid, so
 // it is tested here: hand-made edge cases, and the grid against a brute-force scan.
 
-#include "exact_checker.hpp"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdlib>
 #include <random>
+
+#include "exact_checker.hpp"
 
 namespace hppm::bench {
 namespace {
@@ -39,7 +39,7 @@ TEST(ExactChecker, PointOnCircleIsNotFree) {
   EXPECT_FALSE(checker.pointFree({0.75, 0.5}));  // |p - c| == r: not free (map-v1: strictly >)
   EXPECT_TRUE(checker.pointFree({0.7500001, 0.5}));
   EXPECT_FALSE(checker.pointFree({0.5, 0.5}));
-  EXPECT_TRUE(checker.pointFree({0.0, 0.0}));   // closed bounds
+  EXPECT_TRUE(checker.pointFree({0.0, 0.0}));  // closed bounds
   EXPECT_FALSE(checker.pointFree({-1e-12, 0.5}));
   EXPECT_FALSE(checker.pointFree({NAN, 0.5}));
 }
@@ -62,7 +62,7 @@ TEST(ExactChecker, ValidatePathChecksEndpointsAndSegments) {
   const ExactChecker checker(kUnit, {{0.5, 0.5, 0.1}});
   const Vec2 s{0.1, 0.1};
   const Vec2 g{0.9, 0.9};
-  EXPECT_FALSE(checker.validatePath({s, g}, s, g).empty());           // through the circle
+  EXPECT_FALSE(checker.validatePath({s, g}, s, g).empty());             // through the circle
   EXPECT_TRUE(checker.validatePath({s, {0.9, 0.1}, g}, s, g).empty());  // around it
   EXPECT_FALSE(checker.validatePath({s, {0.9, 0.1}, {0.9, 0.90001}}, s, g).empty());  // end
   EXPECT_FALSE(checker.validatePath({s}, s, g).empty());
@@ -87,8 +87,7 @@ TEST(ExactChecker, GridAgreesWithBruteForceOnRandomMaps) {
       if (k % 4 == 2) q.x = p.x;  // vertical
       if (k % 4 == 3) q.y = p.y;  // horizontal
       ASSERT_EQ(checker.segmentFree(p, q), bruteSegmentFree(circles, kUnit, p, q))
-          << "map " << m << " segment (" << p.x << "," << p.y << ")-(" << q.x << "," << q.y
-          << ")";
+          << "map " << m << " segment (" << p.x << "," << p.y << ")-(" << q.x << "," << q.y << ")";
       // firstContact: the segment up to just before the contact is free, and when the
       // segment is not free the contact point itself is not free (within rounding).
       const double t = checker.firstContact(p, q);
