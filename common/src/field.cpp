@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 #include "hppm/common/tuning.hpp"
@@ -36,7 +37,68 @@ struct Sums {
 // Sum over circles, branch-free, with kLanes independent accumulators (fixed order, so the
 // result does not depend on the vector width). Returns sum p/C (W is half of it), the
 // gradient sums and min C. n is a multiple of kLanes.
+#if defined(__GNUC__)
+// GCC/Clang vector extensions: guaranteed SIMD (auto-vectorisation of the reductions is not:
+// GCC 12 emitted scalar divsd here). 4 doubles per vector = one AVX2 register, two SSE2
+// registers in the baseline clone; two vectors = kLanes = 8 accumulators per quantity.
+typedef double V4 __attribute__((vector_size(32)));
+static_assert(kLanes == 8, "the SIMD loop keeps two 4-wide accumulators");
+
+// V4 never crosses a translation unit, so GCC's note that passing it changes with -mavx is
+// irrelevant here.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wpsabi"
+inline V4 load4(const double* p) noexcept {
+  V4 v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+
 HPPM_FIELD_CLONES
+Sums sumCircles(const double* __restrict cx, const double* __restrict cy,
+                const double* __restrict r2, const double* __restrict p, std::size_t n,
+                double x, double y) noexcept {
+  const V4 vx = {x, x, x, x};
+  const V4 vy = {y, y, y, y};
+  const V4 one = {1.0, 1.0, 1.0, 1.0};
+  constexpr double kBig = std::numeric_limits<double>::max();
+  V4 w0 = {}, w1 = {}, gx0 = {}, gx1 = {}, gy0 = {}, gy1 = {};
+  V4 m0 = {kBig, kBig, kBig, kBig}, m1 = m0;
+  for (std::size_t i = 0; i < n; i += kLanes) {
+    const V4 dx0 = vx - load4(cx + i), dx1 = vx - load4(cx + i + 4);
+    const V4 dy0 = vy - load4(cy + i), dy1 = vy - load4(cy + i + 4);
+    const V4 c0 = dx0 * dx0 + dy0 * dy0 - load4(r2 + i);  // eq. 9
+    const V4 c1 = dx1 * dx1 + dy1 * dy1 - load4(r2 + i + 4);
+    const V4 inv0 = one / c0, inv1 = one / c1;
+    const V4 t0 = load4(p + i) * inv0, t1 = load4(p + i + 4) * inv1;  // p / C = 2 * eq. 8 term
+    const V4 g0 = t0 * inv0, g1 = t1 * inv1;                          // p / C^2
+    w0 += t0;
+    w1 += t1;
+    gx0 -= g0 * dx0;
+    gx1 -= g1 * dx1;
+    gy0 -= g0 * dy0;
+    gy1 -= g1 * dy1;
+    m0 = c0 < m0 ? c0 : m0;
+    m1 = c1 < m1 ? c1 : m1;
+  }
+  Sums s{0.0, 0.0, 0.0, kBig};
+  for (int l = 0; l < 4; ++l) {
+    s.w += w0[l];
+    s.wx += gx0[l];
+    s.wy += gy0[l];
+    s.min_c = (m0[l] < s.min_c || m0[l] != m0[l]) ? m0[l] : s.min_c;
+  }
+  for (int l = 0; l < 4; ++l) {
+    s.w += w1[l];
+    s.wx += gx1[l];
+    s.wy += gy1[l];
+    // NaN-propagating min: a NaN C (never from finite inputs) makes the point blocked.
+    s.min_c = (m1[l] < s.min_c || m1[l] != m1[l]) ? m1[l] : s.min_c;
+  }
+  return s;
+}
+#pragma GCC diagnostic pop
+#else
 Sums sumCircles(const double* __restrict cx, const double* __restrict cy,
                 const double* __restrict r2, const double* __restrict p, std::size_t n,
                 double x, double y) noexcept {
@@ -66,11 +128,11 @@ Sums sumCircles(const double* __restrict cx, const double* __restrict cy,
     s.w += w[l];
     s.wx += gx[l];
     s.wy += gy[l];
-    // NaN-propagating min: a NaN C (never from finite inputs) makes the point blocked.
     s.min_c = (mc[l] < s.min_c || mc[l] != mc[l]) ? mc[l] : s.min_c;
   }
   return s;
 }
+#endif
 
 // u^(2 eta) and d/du of it, for integer eta >= 1.
 inline void evenPower(double u, int eta, double& value, double& derivative) noexcept {
@@ -138,7 +200,10 @@ void ObstacleField::build() {
     min_y = std::min(min_y, c.y - c.r);
     max_y = std::max(max_y, c.y + c.r);
   }
+  wall_terms_.clear();
   for (const SuperellipseWall& w : walls_) {
+    wall_terms_.push_back({w.centre.x, w.centre.y, 1.0 / w.alpha, 1.0 / w.beta, 0.5 * w.p,
+                           std::max(1, w.eta)});
     min_x = std::min(min_x, w.centre.x - w.alpha);
     max_x = std::max(max_x, w.centre.x + w.alpha);
     min_y = std::min(min_y, w.centre.y - w.beta);
@@ -159,17 +224,17 @@ FieldSample ObstacleField::evaluate(double x, double y) const noexcept {
   out.wx = s.wx;
   out.wy = s.wy;
   out.min_c = s.min_c;
-  for (const SuperellipseWall& wall : walls_) {
+  for (const WallTerm& wall : wall_terms_) {
     double pu, du, pv, dv;
-    evenPower((x - wall.centre.x) / wall.alpha, wall.eta, pu, du);
-    evenPower((y - wall.centre.y) / wall.beta, wall.eta, pv, dv);
+    evenPower((x - wall.cx) * wall.inv_alpha, wall.eta, pu, du);
+    evenPower((y - wall.cy) * wall.inv_beta, wall.eta, pv, dv);
     const double r = pu + pv - 1.0;  // eq. 16
     const double inv = 1.0 / r;
-    const double t = 0.5 * wall.p * inv;  // eq. 15 outside the wall
+    const double t = wall.half_p * inv;  // eq. 15 outside the wall: p / (2R)
     out.w += t;
     // d/dx [p / (2R)] = -p R_x / (2 R^2), R_x = du / alpha.
-    out.wx -= t * inv * du / wall.alpha;
-    out.wy -= t * inv * dv / wall.beta;
+    out.wx -= t * inv * du * wall.inv_alpha;
+    out.wy -= t * inv * dv * wall.inv_beta;
     out.min_c = (r < out.min_c || r != r) ? r : out.min_c;
   }
   if (!std::isfinite(out.w) || !std::isfinite(out.wx) || !std::isfinite(out.wy)) {

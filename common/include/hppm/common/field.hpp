@@ -97,6 +97,12 @@ private:
   std::vector<SuperellipseWall> walls_;
   // SoA, padded to a multiple of tuning::kFieldLanes with inert entries (p = 0, far away).
   std::vector<double> cx_, cy_, r2_, p_;
+  // Walls with precomputed reciprocals (one division per wall and evaluation).
+  struct WallTerm {
+    double cx, cy, inv_alpha, inv_beta, half_p;
+    int eta;
+  };
+  std::vector<WallTerm> wall_terms_;
   Bounds extent_;
   std::shared_ptr<const detail::CircleGrid> grid_;
 };
