@@ -98,6 +98,7 @@ struct Client::Impl {
   bool alive = false;
   std::uint64_t generation = 0;
   std::optional<dds::ServerStatusMsg> status;
+  std::uint64_t status_samples = 0;  // status samples received so far
   std::uint64_t status_publisher = 0;
   std::uint64_t connected_publisher = 0;  // status writer of the server we are connected to
   std::unordered_map<std::uint64_t, Pending> pending;
@@ -108,6 +109,8 @@ struct Client::Impl {
   std::optional<dds::Reader<dds::MapEntryMsg>> registry_reader;
   std::map<std::string, dds::MapEntryMsg> registry;
   std::uint64_t registry_generation = 0;
+  std::uint64_t registry_status_mark = 0;  // status_samples when the registry reader was made
+  std::map<std::string, std::uint32_t> uploaded;  // acked uploads of this client: id -> version
 
   Impl(ClientOptions o, dds::Participant p, dds::Writer<dds::PlanRequestMsg> rw,
        dds::Writer<dds::MapUploadMsg> uw, dds::Reader<dds::PlanReplyMsg> rr,
@@ -179,6 +182,7 @@ struct Client::Impl {
       if (!s.status) continue;  // malformed status: ignore
       status = std::move(s.msg);
       status_publisher = s.publication_handle;
+      ++status_samples;
     }
     changed.notify_all();
   }
@@ -456,6 +460,10 @@ Result<std::uint32_t> Client::uploadMap(const common::Map& map,
     return Status(StatusCode::Timeout, "no upload acknowledgement within " + ms(timeout));
   }
   if (!ack->status) return ack->status;
+  {
+    std::lock_guard lock(m.mutex);
+    m.uploaded[ack->map_id] = ack->version;
+  }
   return ack->version;
 }
 
@@ -472,23 +480,41 @@ Result<std::vector<MapInfo>> Client::listMaps(std::chrono::milliseconds timeout)
     auto r = dds::Reader<dds::MapEntryMsg>::create(m.participant);
     if (!r) return r.status();
     m.registry_reader.emplace(std::move(r).value());
+    std::lock_guard lock(m.mutex);
+    m.registry_status_mark = m.status_samples;
   }
+  // The registry is TRANSIENT_LOCAL: a new reader receives the held maps shortly after it
+  // matches. Complete means: matched, a status published after the reader appeared, as many
+  // maps as that status reports, and every map this client had acknowledged at its version.
   for (;;) {
     std::uint32_t expected = 0;
     std::uint64_t generation = 0;
+    bool fresh_status = false;
     {
       std::lock_guard lock(m.mutex);
       expected = m.status ? m.status->maps_held : 0;
       generation = m.generation;
+      fresh_status = m.status_samples > m.registry_status_mark;
     }
     if (generation != m.registry_generation) {
       m.registry.clear();  // entries of a previous server process
       m.registry_generation = generation;
+      std::lock_guard lock(m.mutex);
+      m.uploaded.clear();  // a new server numbers versions afresh
     }
     for (auto& e : m.registry_reader->take(1024)) {
       if (e.status) m.registry[e.msg.map.name] = std::move(e.msg);
     }
-    if (m.registry.size() >= expected || Clock::now() >= deadline) break;
+    bool complete = fresh_status && m.registry_reader->matchedWriters() > 0 &&
+                    m.registry.size() >= expected;
+    {
+      std::lock_guard lock(m.mutex);
+      for (const auto& [name, version] : m.uploaded) {
+        auto it = m.registry.find(name);
+        if (it == m.registry.end() || it->second.version < version) complete = false;
+      }
+    }
+    if (complete || Clock::now() >= deadline) break;
     std::this_thread::sleep_for(2ms);
   }
   std::vector<MapInfo> out;

@@ -3,3 +3,10 @@
 hppm_add_system_test(NAME test_client_system
   SOURCES test_client_system.cpp
   LIBS hppm::client hppm::dds hppm::common)
+
+# The `hppm` CLI's remote subcommands against the real hppmd.
+hppm_add_system_test(NAME test_cli_remote
+  SOURCES test_cli_remote.cpp
+  LIBS hppm::common)
+target_compile_definitions(test_cli_remote PRIVATE HPPM_CLI_PATH="$<TARGET_FILE:hppm_cli>")
+add_dependencies(test_cli_remote hppm_cli)
