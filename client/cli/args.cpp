@@ -45,8 +45,7 @@ double parseDouble(const std::string& text, const std::string& what) {
   return v;
 }
 
-std::uint64_t parseUnsigned(const std::string& text, const std::string& what,
-                            std::uint64_t max) {
+std::uint64_t parseUnsigned(const std::string& text, const std::string& what, std::uint64_t max) {
   std::uint64_t v = 0;
   const char* first = text.data();
   const char* last = first + text.size();

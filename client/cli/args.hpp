@@ -23,7 +23,7 @@ struct UsageError : std::runtime_error {
 ///   ArgReader in(args);
 ///   while (in.next()) { if (in.is("--json")) ...; else if (auto v = in.value("--map")) ...; }
 class ArgReader {
-public:
+ public:
   explicit ArgReader(const std::vector<std::string>& args) : args_(args) {}
 
   /// Advances to the next argument; false at the end.
@@ -38,7 +38,7 @@ public:
   /// Throws the usual "unknown argument" UsageError for the current argument.
   [[noreturn]] void unknown() const;
 
-private:
+ private:
   const std::vector<std::string>& args_;
   std::size_t pos_ = 0;
   bool started_ = false;
@@ -47,8 +47,7 @@ private:
 /// A finite double; `what` names the flag in the error.
 double parseDouble(const std::string& text, const std::string& what);
 /// A non-negative integer that fits `max`.
-std::uint64_t parseUnsigned(const std::string& text, const std::string& what,
-                            std::uint64_t max);
+std::uint64_t parseUnsigned(const std::string& text, const std::string& what, std::uint64_t max);
 /// `X,Y` with both finite.
 common::Vec2 parsePoint(const std::string& text, const std::string& what);
 

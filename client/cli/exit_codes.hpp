@@ -6,13 +6,13 @@
 namespace hppm::cli {
 
 enum ExitCode : int {
-  kExitOk = 0,             ///< everything asked for succeeded (every query ok)
-  kExitQueryFailed = 1,    ///< ran, but at least one query is not ok (no_path, failed, ...)
-  kExitUsage = 2,          ///< bad command line (unknown flag, malformed number, bad option)
-  kExitBadInput = 3,       ///< a map or query file cannot be read or is invalid
-  kExitOutputError = 4,    ///< an output file (e.g. --svg) cannot be written
-  kExitUnavailable = 5,    ///< no hppmd server answered in time (remote subcommands)
-  kExitInternal = 9,       ///< a bug: an unexpected internal error
+  kExitOk = 0,           ///< everything asked for succeeded (every query ok)
+  kExitQueryFailed = 1,  ///< ran, but at least one query is not ok (no_path, failed, ...)
+  kExitUsage = 2,        ///< bad command line (unknown flag, malformed number, bad option)
+  kExitBadInput = 3,     ///< a map or query file cannot be read or is invalid
+  kExitOutputError = 4,  ///< an output file (e.g. --svg) cannot be written
+  kExitUnavailable = 5,  ///< no hppmd server answered in time (remote subcommands)
+  kExitInternal = 9,     ///< a bug: an unexpected internal error
 };
 
 /// The exit-code table as printed by `hppm --help`.

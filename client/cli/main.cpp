@@ -17,7 +17,8 @@ namespace {
 using namespace hppm::cli;
 
 void printHelp(std::ostream& out) {
-  out << "hppm " HPPM_VERSION " - HPPM path planner (homotopy path planning, circular obstacles)\n"
+  out << "hppm " HPPM_VERSION
+         " - HPPM path planner (homotopy path planning, circular obstacles)\n"
          "\n"
          "Usage: hppm [GLOBAL OPTIONS] <command> [ARGS]\n"
          "       hppm <command> --help\n"

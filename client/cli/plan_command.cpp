@@ -17,9 +17,11 @@ void printPlanHelp(std::ostream& out) {
   out << "Usage:\n"
          "  hppm plan --local --map FILE --start X,Y --goal X,Y [options]\n"
          "  hppm plan --local --map FILE --queries FILE [options]\n"
+         "  hppm [--domain N] plan --map ID (--start X,Y --goal X,Y | --queries FILE) [options]\n"
          "\n"
          "Plans collision-free paths with the HPPM planner. --local runs the planning core\n"
-         "in this process (no server).\n"
+         "in this process on a map file; without --local the hppmd server plans on the map\n"
+         "it holds under ID (see hppm maps), with identical paths for identical inputs.\n"
          "\n"
          "Input:\n"
          "  --local                 plan in-process on a map file\n"
@@ -40,9 +42,11 @@ void printPlanHelp(std::ostream& out) {
          "  --obstacle-repulsion P  |p_i| of every circle, normalised units (default automatic)\n"
          "  --wall-repulsion P      |p_i| of the four walls (default automatic)\n"
          "  --threads N             local planning threads (default: number of cores)\n"
+         "  --timeout S             remote: seconds to wait for the server (default 10)\n"
          "\n"
          "Exit status: 0 every query ok; 1 some query not ok; 2 usage error; 3 bad map or\n"
-         "query file; 4 --svg cannot be written; 9 internal error (see hppm --help).\n";
+         "query file; 4 --svg cannot be written; 5 no server answered; 9 internal error\n"
+         "(see hppm --help).\n";
 }
 
 PlanArgs parsePlanArgs(const std::vector<std::string>& args, bool& help) {
@@ -87,7 +91,8 @@ PlanArgs parsePlanArgs(const std::vector<std::string>& args, bool& help) {
       a.threads = static_cast<unsigned>(parseUnsigned(*v, "--threads", 256));
       if (a.threads == 0) throw UsageError("--threads: must be >= 1");
     } else if ((v = in.value("--timeout"))) {
-      a.timeout_ms = parseDouble(*v, "--timeout");
+      a.timeout_ms = parseDouble(*v, "--timeout");  // seconds
+      if (*a.timeout_ms <= 0) throw UsageError("--timeout: must be > 0 seconds");
     } else {
       in.unknown();
     }

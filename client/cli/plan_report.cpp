@@ -61,8 +61,8 @@ void printHuman(std::ostream& out, const Map& map, const std::vector<Query>& que
 }  // namespace
 
 int reportResults(const Map& map, const std::vector<Query>& queries,
-                  const std::vector<PlanResult>& results, const PlanArgs& args,
-                  std::ostream& out, std::ostream& err) {
+                  const std::vector<PlanResult>& results, const PlanArgs& args, std::ostream& out,
+                  std::ostream& err) {
   if (args.json) {
     for (const PlanResult& r : results) out << pathResultJson(r) << "\n";
   } else {

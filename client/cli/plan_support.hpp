@@ -32,8 +32,9 @@ struct PlanArgs {
   common::PlannerOptions options;     ///< strategy, steps, repulsions; deadline_ms filled in
   /// Per-query wall-clock budget, ms; 0 = unlimited. Also copied to options.deadline_ms.
   double deadline_ms = kDefaultDeadlineMs;
-  unsigned threads = 1;               ///< --threads: local planning threads (>= 1)
-  std::optional<double> timeout_ms;   ///< --timeout MS (remote only: reserved)
+  unsigned threads = 1;  ///< --threads: local planning threads (>= 1)
+  /// --timeout S (remote only): SECONDS, despite the historical name; see remote_support.hpp.
+  std::optional<double> timeout_ms;
 };
 
 /// Plans every query on the prepared map with `threads` local threads: queries run in

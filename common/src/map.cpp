@@ -26,12 +26,12 @@ Status validateMap(const Map& map) {
   const double min_v[2] = {map.bounds.min.x, map.bounds.min.y};
   const double max_v[2] = {map.bounds.max.x, map.bounds.max.y};
   for (int axis = 0; axis < 2; ++axis) {
-    const std::string idx = "[" + std::to_string(axis) + "]";
+    const std::string idx = axis == 0 ? "[0]" : "[1]";
     if (auto s = checkFinite("bounds.min" + idx, min_v[axis]); !s) return s;
     if (auto s = checkFinite("bounds.max" + idx, max_v[axis]); !s) return s;
   }
   for (int axis = 0; axis < 2; ++axis) {
-    const std::string idx = "[" + std::to_string(axis) + "]";
+    const std::string idx = axis == 0 ? "[0]" : "[1]";
     if (!(min_v[axis] < max_v[axis])) {
       return invalid("bounds.min" + idx, "must be < bounds.max" + idx + " (got " +
                                              numberText(min_v[axis]) +
@@ -51,10 +51,9 @@ Status validateMap(const Map& map) {
   // The configuration space must keep a free area: shrunk bounds with positive extent.
   const double shrink = 2.0 * map.robot_radius;
   if (!(shrink < map.bounds.width()) || !(shrink < map.bounds.height())) {
-    return invalid("robot_radius",
-                   "leaves no free space: 2 * " + numberText(map.robot_radius) +
-                       " >= the bounds' extent (" + numberText(map.bounds.width()) + " x " +
-                       numberText(map.bounds.height()) + ")");
+    return invalid("robot_radius", "leaves no free space: 2 * " + numberText(map.robot_radius) +
+                                       " >= the bounds' extent (" + numberText(map.bounds.width()) +
+                                       " x " + numberText(map.bounds.height()) + ")");
   }
 
   for (std::size_t i = 0; i < map.circles.size(); ++i) {
@@ -65,8 +64,8 @@ Status validateMap(const Map& map) {
     if (auto s = checkFinite(base + "r", c.r); !s) return s;
     if (!(c.r > 0.0)) return invalid(base + "r", "must be > 0 (got " + numberText(c.r) + ")");
     if (!std::isfinite(c.r + map.robot_radius)) {
-      return invalid(base + "r", "grown radius r + robot_radius overflows (got " +
-                                     numberText(c.r) + ")");
+      return invalid(base + "r",
+                     "grown radius r + robot_radius overflows (got " + numberText(c.r) + ")");
     }
   }
   return Status::ok();

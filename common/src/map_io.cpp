@@ -7,12 +7,11 @@
 
 #include <cmath>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
+#include <string>
 #include <utility>
 #include <vector>
-#include <string>
-
-#include <nlohmann/json.hpp>
 
 #include "number_text.hpp"
 
@@ -31,14 +30,16 @@ struct ParseError {
   throw ParseError{field + ": " + what};
 }
 
-std::string typeText(const Json& j) { return j.type_name(); }
+std::string typeText(const Json& j) {
+  return j.type_name();
+}
 
 /// Builds the DOM through nlohmann's SAX interface while tracking the field path of the
 /// value being read. nlohmann rejects a number literal that overflows a double (1e400) during
 /// parsing, before any DOM exists; only here do we still know which field it was, so the
 /// error can name it like every other non-finite number.
 class DocumentBuilder {
-public:
+ public:
   Json root;
 
   bool null() { return put(nullptr); }
@@ -57,8 +58,7 @@ public:
     return true;
   }
 
-  bool parse_error(std::size_t position, const std::string& last_token,
-                   const Json::exception& ex) {
+  bool parse_error(std::size_t position, const std::string& last_token, const Json::exception& ex) {
     if (ex.id == 406) {  // out_of_range.406: number overflow
       const bool negative = !last_token.empty() && last_token.front() == '-';
       fail(pendingPath(), std::string("must be finite (got ") + (negative ? "-inf" : "inf") + ")");
@@ -66,10 +66,10 @@ public:
     throw ParseError{"JSON syntax error at byte " + std::to_string(position) + ": " + ex.what()};
   }
 
-private:
-  std::vector<Json*> stack_;         // open containers, outermost first
-  std::vector<std::string> keys_;    // per open container: current key (objects)
-  std::vector<std::string> parts_;   // per open container: its own path component
+ private:
+  std::vector<Json*> stack_;        // open containers, outermost first
+  std::vector<std::string> keys_;   // per open container: current key (objects)
+  std::vector<std::string> parts_;  // per open container: its own path component
 
   std::string component() const {
     if (stack_.empty()) return "";
@@ -166,7 +166,9 @@ void checkFormat(const Json& doc, std::string_view expected) {
   }
 }
 
-std::string dumpNumber(double v) { return Json(v).dump(); }
+std::string dumpNumber(double v) {
+  return Json(v).dump();
+}
 
 std::string dumpString(const std::string& s) {
   return Json(s).dump(-1, ' ', false, Json::error_handler_t::replace);
@@ -251,7 +253,8 @@ PlanResult parsePathResultDocument(const Json& doc) {
   }
   r.length = numberAt(member(doc, "length", "length"), "length");
   const Json& steps = member(doc, "steps", "steps");
-  if (!steps.is_number_integer() || (!steps.is_number_unsigned() && steps.get<std::int64_t>() < 0)) {
+  if (!steps.is_number_integer() ||
+      (!steps.is_number_unsigned() && steps.get<std::int64_t>() < 0)) {
     fail("steps", "expected a non-negative integer (got " + steps.dump() + ")");
   }
   r.steps = steps.get<std::uint64_t>();

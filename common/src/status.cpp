@@ -5,30 +5,54 @@ namespace hppm::common {
 
 std::string_view statusName(StatusCode code) noexcept {
   switch (code) {
-    case StatusCode::Ok: return "ok";
-    case StatusCode::InvalidRequest: return "invalid_request";
-    case StatusCode::InvalidMap: return "invalid_map";
-    case StatusCode::UnknownMap: return "unknown_map";
-    case StatusCode::StartNotFree: return "start_not_free";
-    case StatusCode::GoalNotFree: return "goal_not_free";
-    case StatusCode::RequestTooLarge: return "request_too_large";
-    case StatusCode::InvalidOption: return "invalid_option";
-    case StatusCode::MapVersionMismatch: return "map_version_mismatch";
-    case StatusCode::NoPath: return "no_path";
-    case StatusCode::Failed: return "failed";
-    case StatusCode::StepLimit: return "step_limit";
-    case StatusCode::Timeout: return "timeout";
-    case StatusCode::Cancelled: return "cancelled";
-    case StatusCode::CorrectorDiverged: return "corrector_diverged";
-    case StatusCode::SingularJacobian: return "singular_jacobian";
-    case StatusCode::PredictorBlocked: return "predictor_blocked";
-    case StatusCode::Reversion: return "reversion";
-    case StatusCode::Stagnation: return "stagnation";
-    case StatusCode::LambdaDiverged: return "lambda_diverged";
-    case StatusCode::InvalidPath: return "invalid_path";
-    case StatusCode::Busy: return "busy";
-    case StatusCode::ShuttingDown: return "shutting_down";
-    case StatusCode::Internal: return "internal";
+    case StatusCode::Ok:
+      return "ok";
+    case StatusCode::InvalidRequest:
+      return "invalid_request";
+    case StatusCode::InvalidMap:
+      return "invalid_map";
+    case StatusCode::UnknownMap:
+      return "unknown_map";
+    case StatusCode::StartNotFree:
+      return "start_not_free";
+    case StatusCode::GoalNotFree:
+      return "goal_not_free";
+    case StatusCode::RequestTooLarge:
+      return "request_too_large";
+    case StatusCode::InvalidOption:
+      return "invalid_option";
+    case StatusCode::MapVersionMismatch:
+      return "map_version_mismatch";
+    case StatusCode::NoPath:
+      return "no_path";
+    case StatusCode::Failed:
+      return "failed";
+    case StatusCode::StepLimit:
+      return "step_limit";
+    case StatusCode::Timeout:
+      return "timeout";
+    case StatusCode::Cancelled:
+      return "cancelled";
+    case StatusCode::CorrectorDiverged:
+      return "corrector_diverged";
+    case StatusCode::SingularJacobian:
+      return "singular_jacobian";
+    case StatusCode::PredictorBlocked:
+      return "predictor_blocked";
+    case StatusCode::Reversion:
+      return "reversion";
+    case StatusCode::Stagnation:
+      return "stagnation";
+    case StatusCode::LambdaDiverged:
+      return "lambda_diverged";
+    case StatusCode::InvalidPath:
+      return "invalid_path";
+    case StatusCode::Busy:
+      return "busy";
+    case StatusCode::ShuttingDown:
+      return "shutting_down";
+    case StatusCode::Internal:
+      return "internal";
   }
   // A value outside the enum (e.g. from a newer peer on the wire): never crash on it.
   return "unknown_status";

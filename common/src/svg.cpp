@@ -26,11 +26,20 @@ std::string xmlEscape(const std::string& s) {
   out.reserve(s.size());
   for (const char c : s) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -102,8 +111,8 @@ std::string renderSvg(const Map& map, const std::vector<SvgQuery>& queries,
 
   // Everything in the map frame is clipped to the shown extent.
   out += "<defs><clipPath id=\"mapclip\"><rect x=\"" + fmt(f.px(f.x0)) + "\" y=\"" +
-         fmt(f.py(f.y1)) + "\" width=\"" + fmt(f.len(ext_w)) + "\" height=\"" +
-         fmt(f.len(ext_h)) + "\"/></clipPath></defs>\n";
+         fmt(f.py(f.y1)) + "\" width=\"" + fmt(f.len(ext_w)) + "\" height=\"" + fmt(f.len(ext_h)) +
+         "\"/></clipPath></defs>\n";
   out += "<g clip-path=\"url(#mapclip)\">\n";
 
   // Bounds: the four walls.
@@ -166,7 +175,8 @@ std::string renderSvg(const Map& map, const std::vector<SvgQuery>& queries,
 
   // Labels outside the clip so that they stay readable near the walls.
   auto label = [&](Vec2 at, const std::string& text) {
-    const double x = std::min(f.px(at.x) + marker + 2, pic_w - 6.5 * static_cast<double>(text.size()));
+    const double x =
+        std::min(f.px(at.x) + marker + 2, pic_w - 6.5 * static_cast<double>(text.size()));
     const double y = std::max(f.py(at.y) - marker - 2, kMarginPx + kTitlePx - 4);
     out += "<text class=\"label\" x=\"" + fmt(x) + "\" y=\"" + fmt(y) +
            "\" font-family=\"sans-serif\" font-size=\"11\" fill=\"#222\">" + xmlEscape(text) +
@@ -186,7 +196,6 @@ std::string renderSvg(const Map& map, const std::vector<SvgQuery>& queries,
     }
     label(q.start, text);
   }
-
 
   // Legend.
   const double ly = pic_h - kLegendPx / 2 - 4;

@@ -28,8 +28,8 @@ struct Batch {
 
   std::mutex mutex;
   std::condition_variable all_done;
-  std::size_t finished = 0;    // guarded by mutex
-  std::exception_ptr error;    // first exception thrown by a task; guarded by mutex
+  std::size_t finished = 0;  // guarded by mutex
+  std::exception_ptr error;  // first exception thrown by a task; guarded by mutex
 
   /// Claims and runs one task. @return false when nothing was left to claim.
   bool runOne() {
@@ -101,7 +101,9 @@ WorkerPool::~WorkerPool() {
   for (auto& t : impl_->threads) t.join();
 }
 
-void WorkerPool::post(std::function<void()> job) { impl_->push(std::move(job)); }
+void WorkerPool::post(std::function<void()> job) {
+  impl_->push(std::move(job));
+}
 
 void WorkerPool::runAll(std::vector<std::function<void()>>& tasks) {
   if (tasks.empty()) return;
@@ -124,7 +126,9 @@ void WorkerPool::runAll(std::vector<std::function<void()>>& tasks) {
   if (batch->error) std::rethrow_exception(batch->error);
 }
 
-unsigned WorkerPool::concurrency() const { return static_cast<unsigned>(impl_->threads.size()); }
+unsigned WorkerPool::concurrency() const {
+  return static_cast<unsigned>(impl_->threads.size());
+}
 
 std::size_t WorkerPool::pending() const {
   std::lock_guard lock(impl_->mutex);

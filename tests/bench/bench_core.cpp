@@ -24,11 +24,10 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "hppm/common/map_io.hpp"
 #include "hppm/common/planner.hpp"
@@ -93,13 +92,13 @@ Scenario loadScenario(const std::string& name) {
     if (q.at("length").is_number()) optimum[q.at("query").get<std::size_t>()] = q.at("length");
   }
   const auto& list = qs.value().queries;
-  const bool corner_first = !list.empty() && list[0].start == Vec2{0, 0} && list[0].goal == Vec2{1, 1};
+  const bool corner_first =
+      !list.empty() && list[0].start == Vec2{0, 0} && list[0].goal == Vec2{1, 1};
   if (!corner_first) sc.queries.push_back({"corner", {0, 0}, {1, 1}, 0.0});
   for (std::size_t i = 0; i < list.size(); ++i) {
     char label[32];
     std::snprintf(label, sizeof label, "q%02zu%s", i, (i == 0 && corner_first) ? "_corner" : "");
-    sc.queries.push_back({label, list[i].start, list[i].goal,
-                          optimum.count(i) ? optimum[i] : 0.0});
+    sc.queries.push_back({label, list[i].start, list[i].goal, optimum.count(i) ? optimum[i] : 0.0});
   }
   return sc;
 }
@@ -114,8 +113,8 @@ void runPath(benchmark::State& state, const Scenario* sc, const BenchQuery* q,
   double worst_ms = 0.0;
   std::vector<double> times;
   for (auto _ : state) {
-    const StopCondition stop = StopCondition::after(
-        std::chrono::duration_cast<std::chrono::nanoseconds>(
+    const StopCondition stop =
+        StopCondition::after(std::chrono::duration_cast<std::chrono::nanoseconds>(
             std::chrono::duration<double, std::milli>(deadline_ms)));
     const auto t0 = Clock::now();
     last = plan(*sc->prepared, request, stop, executor);
@@ -164,18 +163,23 @@ void printSummary() {
       }
     }
     std::sort(medians.begin(), medians.end());
-    const double p90 = medians.empty() ? 0.0 : medians[(medians.size() * 9) / 10 >= medians.size()
-                                                           ? medians.size() - 1
-                                                           : (medians.size() * 9) / 10];
-    const double worst = all_times.empty() ? 0.0 : *std::max_element(all_times.begin(), all_times.end());
-    const double worst_ratio = ratios.empty() ? 0.0 : *std::max_element(ratios.begin(), ratios.end());
+    const double p90 =
+        medians.empty()
+            ? 0.0
+            : medians[(medians.size() * 9) / 10 >= medians.size() ? medians.size() - 1
+                                                                  : (medians.size() * 9) / 10];
+    const double worst =
+        all_times.empty() ? 0.0 : *std::max_element(all_times.begin(), all_times.end());
+    const double worst_ratio =
+        ratios.empty() ? 0.0 : *std::max_element(ratios.begin(), ratios.end());
     char okcol[32];
     std::snprintf(okcol, sizeof okcol, "%zu/%zu", ok, queries.size());
     std::printf("%-28s %8s %10.3f %10.3f %10.3f %12.4f %12.4f\n", family.c_str(), okcol,
                 median(medians), p90, worst, median(ratios), worst_ratio);
   }
-  std::printf("(median_ms: median over queries of each query's median time; p90 over queries;\n"
-              " worst_ms: slowest single path; ratio = length / exact optimum, ok paths only)\n");
+  std::printf(
+      "(median_ms: median over queries of each query's median time; p90 over queries;\n"
+      " worst_ms: slowest single path; ratio = length / exact optimum, ok paths only)\n");
 }
 
 std::string cpuModel() {

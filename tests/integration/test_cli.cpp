@@ -6,11 +6,10 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "hppm/common/map_io.hpp"
 
@@ -140,8 +139,8 @@ TEST(Cli, UsageErrorsExit2) {
       {"plan", "--local", "--map", map, "--start", "0,0", "--goal", "1,1", "--threads", "0"},
       {"plan", "--local", "--map", map, "--start", "0,0", "--goal", "1,1", "--deadline-ms", "-1"},
       {"plan", "--local", "--map", map, "--start", "0,0", "--goal", "1,1", "--max-steps", "-5"},
-      {"plan", "--local", "--map", map, "--start", "0,0", "--goal", "1,1",
-       "--obstacle-repulsion", "-1"},
+      {"plan", "--local", "--map", map, "--start", "0,0", "--goal", "1,1", "--obstacle-repulsion",
+       "-1"},
       {"plan", "--local", "--map", map, "--start", "0,0", "--goal", "1,1", "--frob"},
       {"plan", "--local", "--map", map, "--start", "0,0", "--goal", "1,1", "--queries",
        kMaps + "paper-200-s1.queries.json"},
@@ -171,8 +170,7 @@ TEST(Cli, BadMapFileExits3NamingTheField) {
   path = writeTemp("bad_format.map.json", doc.dump());
   r = hppm({"plan", "--local", "--map", path, "--start", "0,0", "--goal", "1,1"});
   EXPECT_EQ(r.code, 3);
-  EXPECT_NE(r.err.find("format: expected \"hppm-map/1\" (got \"hppm-map/0\")"),
-            std::string::npos)
+  EXPECT_NE(r.err.find("format: expected \"hppm-map/1\" (got \"hppm-map/0\")"), std::string::npos)
       << r.err;
 
   path = writeTemp("overflow.map.json",
@@ -200,8 +198,8 @@ TEST(Cli, BadQueriesFileExits3) {
   const std::string path = writeTemp(
       "bad.queries.json",
       R"({"format":"hppm-queries/1","queries":[{"start":[0,0],"goal":[1,1]},{"start":[0,"a"],"goal":[1,1]}]})");
-  const CliRun r = hppm({"plan", "--local", "--map", kMaps + "paper-200-s1.map.json", "--queries",
-                      path, "--json"});
+  const CliRun r = hppm(
+      {"plan", "--local", "--map", kMaps + "paper-200-s1.map.json", "--queries", path, "--json"});
   EXPECT_EQ(r.code, 3);
   EXPECT_NE(r.err.find("queries[1].start[1]: expected a number (got string)"), std::string::npos)
       << r.err;
@@ -215,7 +213,7 @@ void checkBatch(const std::string& name, const std::string& strategy) {
   const Result<QuerySet> queries = loadQueriesFile(kMaps + name + ".queries.json");
   ASSERT_TRUE(queries);
   const CliRun r = hppm({"plan", "--local", "--map", kMaps + name + ".map.json", "--queries",
-                      kMaps + name + ".queries.json", "--json", "--strategy", strategy});
+                         kMaps + name + ".queries.json", "--json", "--strategy", strategy});
   const auto out = lines(r.out);
   ASSERT_EQ(out.size(), queries.value().queries.size()) << r.err;
   bool all_ok = true;
@@ -237,18 +235,26 @@ void checkBatch(const std::string& name, const std::string& strategy) {
   EXPECT_EQ(r.code, all_ok ? 0 : 1) << r.err;
 }
 
-TEST(Cli, JsonBatchPaper200Direct) { checkBatch("paper-200-s1", "direct"); }
-TEST(Cli, JsonBatchPaper200Default) { checkBatch("paper-200-s1", "robust"); }
-TEST(Cli, JsonBatchPaper2000Direct) { checkBatch("paper-2000-s1", "direct"); }
-TEST(Cli, JsonBatchEnclosedRobust) { checkBatch("enclosed-s1", "robust"); }
+TEST(Cli, JsonBatchPaper200Direct) {
+  checkBatch("paper-200-s1", "direct");
+}
+TEST(Cli, JsonBatchPaper200Default) {
+  checkBatch("paper-200-s1", "robust");
+}
+TEST(Cli, JsonBatchPaper2000Direct) {
+  checkBatch("paper-2000-s1", "direct");
+}
+TEST(Cli, JsonBatchEnclosedRobust) {
+  checkBatch("enclosed-s1", "robust");
+}
 
 TEST(Cli, ResultsDoNotDependOnThreads) {
   const std::string map = kMaps + "paper-200-s1.map.json";
   const std::string queries = kMaps + "paper-200-s1.queries.json";
-  const CliRun one = hppm({"plan", "--local", "--map", map, "--queries", queries, "--json",
-                        "--threads", "1"});
-  const CliRun two = hppm({"plan", "--local", "--map", map, "--queries", queries, "--json",
-                        "--threads", "3"});
+  const CliRun one =
+      hppm({"plan", "--local", "--map", map, "--queries", queries, "--json", "--threads", "1"});
+  const CliRun two =
+      hppm({"plan", "--local", "--map", map, "--queries", queries, "--json", "--threads", "3"});
   const auto a = lines(one.out), b = lines(two.out);
   ASSERT_EQ(a.size(), b.size());
   ASSERT_FALSE(a.empty());
@@ -270,12 +276,11 @@ TEST(Cli, StartOrGoalNotFreeIsAnInvalidRequestLine) {
   struct Case {
     std::string start, goal, code;
   };
-  for (const Case& k : {Case{inside, "1,1", "start_not_free"},
-                        Case{"0,0", inside, "goal_not_free"},
-                        Case{"-0.5,0.5", "1,1", "start_not_free"},
-                        Case{"0,0", "1,1.25", "goal_not_free"}}) {
-    const CliRun r = hppm({"plan", "--local", "--map", map, "--start", k.start, "--goal", k.goal,
-                        "--json"});
+  for (const Case& k :
+       {Case{inside, "1,1", "start_not_free"}, Case{"0,0", inside, "goal_not_free"},
+        Case{"-0.5,0.5", "1,1", "start_not_free"}, Case{"0,0", "1,1.25", "goal_not_free"}}) {
+    const CliRun r =
+        hppm({"plan", "--local", "--map", map, "--start", k.start, "--goal", k.goal, "--json"});
     EXPECT_EQ(r.code, 1) << k.start << " " << k.goal << " " << r.err;
     const auto out = lines(r.out);
     ASSERT_EQ(out.size(), 1u);
@@ -288,7 +293,7 @@ TEST(Cli, StartOrGoalNotFreeIsAnInvalidRequestLine) {
 
 TEST(Cli, HumanReadableOutput) {
   const CliRun r = hppm({"plan", "--local", "--map", kMaps + "paper-200-s1.map.json", "--queries",
-                      kMaps + "paper-200-s1.queries.json", "--strategy", "direct"});
+                         kMaps + "paper-200-s1.queries.json", "--strategy", "direct"});
   EXPECT_TRUE(r.code == 0 || r.code == 1) << r.err;
   EXPECT_NE(r.out.find("map paper-200-s1: 200 circles"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("query 0: "), std::string::npos);
@@ -300,7 +305,7 @@ TEST(Cli, SvgWritten) {
   const std::string svg = ::testing::TempDir() + "cli_batch.svg";
   std::remove(svg.c_str());
   const CliRun r = hppm({"plan", "--local", "--map", kMaps + "paper-200-s1.map.json", "--queries",
-                      kMaps + "paper-200-s1.queries.json", "--json", "--svg", svg});
+                         kMaps + "paper-200-s1.queries.json", "--json", "--svg", svg});
   EXPECT_TRUE(r.code == 0 || r.code == 1) << r.err;
   const std::string text = readAll(svg);
   ASSERT_FALSE(text.empty());
@@ -329,7 +334,7 @@ TEST(Cli, SvgWritten) {
 
 TEST(Cli, UnwritableSvgExits4) {
   const CliRun r = hppm({"plan", "--local", "--map", kMaps + "paper-200-s1.map.json", "--start",
-                      "0,0", "--goal", "1,1", "--json", "--svg", "/nonexistent-dir/x.svg"});
+                         "0,0", "--goal", "1,1", "--json", "--svg", "/nonexistent-dir/x.svg"});
   EXPECT_EQ(r.code, 4) << r.err;
   EXPECT_NE(r.err.find("/nonexistent-dir/x.svg"), std::string::npos);
   EXPECT_EQ(lines(r.out).size(), 1u);  // the result is still printed

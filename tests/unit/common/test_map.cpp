@@ -10,11 +10,8 @@ namespace hppm::common {
 namespace {
 
 Map unitMap() {
-  Map m;
-  m.name = "t";
-  m.bounds = {{0.0, 0.0}, {1.0, 1.0}};
-  m.circles = {{0.5, 0.5, 0.1}, {0.2, 0.8, 0.05}};
-  return m;
+  // Aggregate initialisation: GCC 12 warns falsely (-Wrestrict) on `m.name = "t"` here.
+  return Map{"t", {{0.0, 0.0}, {1.0, 1.0}}, 0.0, {{0.5, 0.5, 0.1}, {0.2, 0.8, 0.05}}};
 }
 
 void expectInvalid(const Map& m, const std::string& message) {
@@ -86,10 +83,10 @@ TEST(Map, ConfigSpaceGrowsCirclesAndShrinksBounds) {
 TEST(Map, IsFree) {
   Map m = unitMap();
   ConfigSpace cs = toConfigSpace(m);
-  EXPECT_TRUE(isFree(cs, {0.0, 0.0}));    // closed bounds: the corner is inside
+  EXPECT_TRUE(isFree(cs, {0.0, 0.0}));  // closed bounds: the corner is inside
   EXPECT_TRUE(isFree(cs, {1.0, 1.0}));
   EXPECT_FALSE(isFree(cs, {1.0000001, 0.5}));
-  EXPECT_FALSE(isFree(cs, {0.5, 0.5}));   // circle centre
+  EXPECT_FALSE(isFree(cs, {0.5, 0.5}));  // circle centre
   EXPECT_FALSE(isFree(cs, {0.59, 0.5}));
   EXPECT_TRUE(isFree(cs, {0.61, 0.5}));
   // Exactly on a circle (binary-exact numbers): not strictly outside, so not free.
@@ -98,7 +95,7 @@ TEST(Map, IsFree) {
   EXPECT_FALSE(isFree(cs, {std::nan(""), 0.5}));
   m.robot_radius = 0.05;
   cs = toConfigSpace(m);
-  EXPECT_FALSE(isFree(cs, {0.0, 0.0}));   // outside the shrunk bounds
+  EXPECT_FALSE(isFree(cs, {0.0, 0.0}));  // outside the shrunk bounds
   EXPECT_TRUE(isFree(cs, {0.05, 0.05}));
   EXPECT_FALSE(isFree(cs, {0.64, 0.5}));  // inside the grown circle
   EXPECT_TRUE(isFree(cs, {0.66, 0.5}));

@@ -5,10 +5,9 @@
 #include <fstream>
 #include <functional>
 #include <limits>
+#include <nlohmann/json.hpp>
 #include <random>
 #include <string>
-
-#include <nlohmann/json.hpp>
 
 #include "hppm/common/map_io.hpp"
 
@@ -51,13 +50,19 @@ const ErrorCase kMapErrors[] = {
     {"missing_name", [](Json& j) { j.erase("name"); }, "name: missing"},
     {"name_null", [](Json& j) { j["name"] = nullptr; }, "name: expected a string (got null)"},
     {"missing_bounds", [](Json& j) { j.erase("bounds"); }, "bounds: missing"},
-    {"bounds_not_object", [](Json& j) { j["bounds"] = Json::array({0, 1}); },
+    {"bounds_not_object",
+     [](Json& j) {
+       j["bounds"] = Json::array({0, 1});
+     },
      "bounds: expected an object (got array)"},
     {"missing_bounds_min", [](Json& j) { j["bounds"].erase("min"); }, "bounds.min: missing"},
     {"missing_bounds_max", [](Json& j) { j["bounds"].erase("max"); }, "bounds.max: missing"},
     {"bounds_min_short", [](Json& j) { j["bounds"]["min"] = Json::array({0.0}); },
      "bounds.min: expected [x, y] (got 1 elements)"},
-    {"bounds_max_object", [](Json& j) { j["bounds"]["max"] = Json::object({{"x", 1}}); },
+    {"bounds_max_object",
+     [](Json& j) {
+       j["bounds"]["max"] = Json::object({{"x", 1}});
+     },
      "bounds.max: expected [x, y] (got object)"},
     {"bounds_max_string", [](Json& j) { j["bounds"]["max"][1] = "1"; },
      "bounds.max[1]: expected a number (got string)"},
@@ -76,7 +81,10 @@ const ErrorCase kMapErrors[] = {
     {"missing_circles", [](Json& j) { j.erase("circles"); }, "circles: missing"},
     {"circles_not_array", [](Json& j) { j["circles"] = Json::object(); },
      "circles: expected an array (got object)"},
-    {"circle_not_object", [](Json& j) { j["circles"][2] = Json::array({1, 2, 3}); },
+    {"circle_not_object",
+     [](Json& j) {
+       j["circles"][2] = Json::array({1, 2, 3});
+     },
      "circles[2]: expected an object (got array)"},
     {"circle_missing_x", [](Json& j) { j["circles"][1].erase("x"); }, "circles[1].x: missing"},
     {"circle_missing_y", [](Json& j) { j["circles"][0].erase("y"); }, "circles[0].y: missing"},
@@ -121,7 +129,8 @@ TEST(MapFile, OverflowingNumbersAreNonFinite) {
   r = parseMap(baseMapTextWith("\"x\":0.5", "\"x\":-1.5e999"));
   ASSERT_FALSE(r);
   EXPECT_EQ(r.status().message(), "circles[1].x: must be finite (got -inf)");
-  r = parseMap(baseMapTextWith("\"max\":[1.0,1.0]", "\"max\":[1.0,1" + std::string(400, '0') + "]"));
+  r = parseMap(
+      baseMapTextWith("\"max\":[1.0,1.0]", "\"max\":[1.0,1" + std::string(400, '0') + "]"));
   ASSERT_FALSE(r);
   EXPECT_EQ(r.status().message(), "bounds.max[1]: must be finite (got inf)");
   r = parseMap(baseMapTextWith("\"robot_radius\":0.0", "\"robot_radius\":2e308"));
@@ -248,10 +257,12 @@ const ErrorCase kQueryErrors[] = {
      "queries: expected an array (got string)"},
     {"query_not_object", [](Json& j) { j["queries"][1] = 5; },
      "queries[1]: expected an object (got number)"},
-    {"missing_start", [](Json& j) { j["queries"][2].erase("start"); },
-     "queries[2].start: missing"},
+    {"missing_start", [](Json& j) { j["queries"][2].erase("start"); }, "queries[2].start: missing"},
     {"missing_goal", [](Json& j) { j["queries"][0].erase("goal"); }, "queries[0].goal: missing"},
-    {"start_three_values", [](Json& j) { j["queries"][2]["start"] = Json::array({1, 2, 3}); },
+    {"start_three_values",
+     [](Json& j) {
+       j["queries"][2]["start"] = Json::array({1, 2, 3});
+     },
      "queries[2].start: expected [x, y] (got 3 elements)"},
     {"goal_object", [](Json& j) { j["queries"][1]["goal"] = Json::object(); },
      "queries[1].goal: expected [x, y] (got object)"},
@@ -327,8 +338,8 @@ TEST(PathResult, ExactlySixKeysInOrderOnOneLine) {
   ASSERT_TRUE(j.is_object());
   std::vector<std::string> keys;
   for (const auto& [k, v] : j.items()) keys.push_back(k);
-  EXPECT_EQ(keys, (std::vector<std::string>{"status", "path", "length", "steps", "time_ms",
-                                            "message"}));
+  EXPECT_EQ(keys,
+            (std::vector<std::string>{"status", "path", "length", "steps", "time_ms", "message"}));
   EXPECT_EQ(j["status"], "ok");
   EXPECT_EQ(j["steps"], 6458);
   EXPECT_TRUE(j["steps"].is_number_integer());
@@ -397,7 +408,8 @@ TEST(PathResult, ParseErrors) {
   check([](Json& j) { j.erase("steps"); }, "steps: missing");
   check([](Json& j) { j["status"] = "timeout"; },
         "status: expected one of ok, no_path, failed, invalid_request (got \"timeout\")");
-  check([](Json& j) { j["path"][2] = Json::array({1}); }, "path[2]: expected [x, y] (got 1 elements)");
+  check([](Json& j) { j["path"][2] = Json::array({1}); },
+        "path[2]: expected [x, y] (got 1 elements)");
   check([](Json& j) { j["steps"] = -1; }, "steps: expected a non-negative integer (got -1)");
   check([](Json& j) { j["steps"] = 1.5; }, "steps: expected a non-negative integer (got 1.5)");
   check([](Json& j) { j["message"] = nullptr; }, "message: expected a string (got null)");

@@ -56,7 +56,8 @@ TEST(Svg, DrawsAllElements) {
   ok.length = polylineLength(ok.path);
   PlanResult failed;
   failed.status = StatusCode::Stagnation;
-  failed.failed_tracks.push_back({{{0.1, 0.9}, {0.4, 0.8}, {0.6, 0.7}}, StatusCode::Stagnation, ""});
+  failed.failed_tracks.push_back(
+      {{{0.1, 0.9}, {0.4, 0.8}, {0.6, 0.7}}, StatusCode::Stagnation, ""});
   failed.failed_tracks.push_back({{{0.1, 0.9}, {0.2, 0.6}}, StatusCode::StepLimit, ""});
   const std::vector<SvgQuery> queries = {{{0, 0}, {2, 1}, &ok}, {{0.1, 0.9}, {1.9, 0.1}, &failed}};
   const std::string svg = renderSvg(sampleMap(0.0), queries);
@@ -88,8 +89,8 @@ TEST(Svg, PathEndpointsScaleIntoThePicture) {
   const double s = 500.0 / 2.12;
   std::ostringstream expect;
   char buf[64];
-  std::snprintf(buf, sizeof buf, "%.2f,%.2f %.2f,%.2f", 24 + 0.06 * s, 52 + 1.06 * s,
-                24 + 2.06 * s, 52 + 0.06 * s);
+  std::snprintf(buf, sizeof buf, "%.2f,%.2f %.2f,%.2f", 24 + 0.06 * s, 52 + 1.06 * s, 24 + 2.06 * s,
+                52 + 0.06 * s);
   EXPECT_NE(svg.find(buf), std::string::npos) << buf;
 }
 
