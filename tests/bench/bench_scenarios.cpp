@@ -500,6 +500,59 @@ std::string comparisonReport(const std::vector<RowResult>& rows) {
   return md.str();
 }
 
+/// One line per family for the README front page: the default hppm against OMPL's best.
+std::string headlineReport(const std::vector<RowResult>& rows) {
+  auto find = [&](const std::string& family, const std::string& planner) -> const RowResult* {
+    for (const RowResult& r : rows) {
+      if (r.family == family && r.planner == planner) return &r;
+    }
+    return nullptr;
+  };
+  auto cell = [](const RowResult* r, bool with_time) -> std::string {
+    if (r == nullptr) return "–";
+    const RowSummary s = summarize(*r);
+    std::ostringstream o;
+    o << ratioText(s.median_ratio);
+    if (s.solvable > 0 && s.solved != s.solvable) o << " (" << s.solved << "/" << s.solvable << ")";
+    if (with_time) {
+      char buf[48];
+      std::snprintf(buf, sizeof buf, ", %.3g ms", s.median_solvable_ms);
+      o << buf;
+    }
+    return o.str();
+  };
+  double big = 0.0;
+  for (double b : g_config.budgets_s) big = std::max(big, b);
+  std::ostringstream budget;
+  budget << big;
+  std::ostringstream md;
+  md << "| family | hppm robust (2 thr): len/opt, median ms | RRTConnect first path | "
+        "RRTConnect + simplifyMax | RRT* "
+     << budget.str() << " s | BIT* " << budget.str() << " s | PRM* " << budget.str()
+     << " s | RRT* / BIT* / PRM* at 10x hppm |\n|---|---|---|---|---|---|---|---|\n";
+  bool any = false;
+  for (const Family& f : g_families) {
+    const RowResult* h = find(f.name, hppmLabel(Strategy::Robust, 2));
+    if (h == nullptr || f.solvable() == 0) continue;
+    any = true;
+    std::string ten_x;
+    for (const RowResult& r : rows) {
+      if (r.family != f.name || r.planner.find("10x hppm") == std::string::npos) continue;
+      if (!ten_x.empty()) ten_x += " / ";
+      ten_x += cell(&r, false);
+    }
+    const std::string suffix = " " + budget.str() + " s";
+    md << "| " << f.name << " | " << cell(h, true) << " | "
+       << cell(find(f.name, "RRTConnect (first path)"), true) << " | "
+       << cell(find(f.name, "RRTConnect + simplifyMax"), true) << " | "
+       << cell(find(f.name, "RRT*" + suffix), false) << " | "
+       << cell(find(f.name, "BIT*" + suffix), false) << " | "
+       << cell(find(f.name, "PRM*" + suffix), false) << " | " << (ten_x.empty() ? "–" : ten_x)
+       << " |\n";
+  }
+  return any ? md.str() : std::string();
+}
+
 /// Which strategy produced the paths of the default (robust, 2 threads) rows.
 std::string producerReport(const std::vector<RowResult>& rows) {
   std::ostringstream md;
@@ -640,6 +693,13 @@ int main(int argc, char** argv) {
                                   "i.e. about the budget)")
          << "; len/opt over the solved solvable queries.\n\n";
   std::string report = markdownReport(rows, header.str());
+  const std::string headline = headlineReport(rows);
+  if (!headline.empty()) {
+    report +=
+        "\nSummary, median length / optimum over the solvable queries each planner solved "
+        "(solved count when not all; times: median over the solvable queries):\n\n" +
+        headline;
+  }
   const std::string cmp = comparisonReport(rows);
   if (!cmp.empty()) report += "\nhppm against OMPL:\n\n" + cmp;
   const std::string producers = producerReport(rows);
