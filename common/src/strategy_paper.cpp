@@ -9,8 +9,9 @@
 //    inside), with several repulsion settings: one task per (segment, variant), all in
 //    parallel on the executor.
 // 3. The shortest successful variant of every segment; their combination is the path
-//    (Table II's "shortest path using local maps"). A segment without any successful variant
-//    fails the strategy, with the reason.
+//    (Table II's "shortest path using local maps"). Beyond the paper: a segment without any
+//    successful variant is split at a new auxiliary point (the same N-R on that segment) and
+//    retried, at most kPaperMaxSubdivision times; then the strategy fails with the reason.
 #include <algorithm>
 #include <cmath>
 #include <iterator>
@@ -42,57 +43,101 @@ PlanResult planPaper(const PreparedMap& map, const PlanRequest& request,
   for (const AuxPoint& ap : auxPointsNewton(index, a, b, seeds)) waypoints.push_back(ap.p);
   waypoints.push_back(b);
 
+  // Segments in path order. A segment whose variants all fail is split at a new auxiliary
+  // point (N-R on FS/DT of that segment, seeded at its midpoint) and its halves are traced
+  // in the next round, at most kPaperMaxSubdivision times.
   constexpr std::size_t kVariants = std::size(st::kPaperVariants);
-  std::vector<LegTask> tasks;
+  struct Segment {
+    Vec2 a, b;
+    int depth = 0;
+    bool done = false;
+    Polyline curve;
+  };
+  std::vector<Segment> segs;
   for (std::size_t k = 1; k < waypoints.size(); ++k) {
-    for (std::size_t v = 0; v < kVariants; ++v) {
-      LegTask t;
-      t.a = waypoints[k - 1];
-      t.b = waypoints[k];
-      const st::PaperVariant& var = st::kPaperVariants[v];
-      const double margin = var.margin_factor * distance(t.a, t.b) + st::kPaperMarginAbs * L;
-      t.roi = legRegion(t.a, t.b, margin, space.bounds);
-      t.repulsion_scale = var.repulsion_scale;
-      t.max_steps = request.options.max_steps != 0 ? request.options.max_steps
-                                                   : st::kPaperLegMaxSteps;
-      tasks.push_back(t);
+    segs.push_back({waypoints[k - 1], waypoints[k], 0, false, {}});
+  }
+  std::uint32_t task_id = 0;
+  for (;;) {
+    std::vector<std::size_t> open;
+    for (std::size_t k = 0; k < segs.size(); ++k) {
+      if (!segs[k].done) open.push_back(k);
     }
-  }
-  const std::vector<LegOutcome> out = runLegs(map, index, tasks, request.options, stop, executor);
-  for (std::size_t k = 0; k < out.size(); ++k) {
-    res.steps += out[k].track.steps;
-    res.submaps.push_back(legStats(static_cast<std::uint32_t>(k), tasks[k], out[k]));
-  }
-
-  Polyline path{a};
-  const std::size_t segments = waypoints.size() - 1;
-  for (std::size_t s = 0; s < segments; ++s) {
-    std::ptrdiff_t best = -1;
-    for (std::size_t v = 0; v < kVariants; ++v) {
-      const std::size_t k = s * kVariants + v;
-      if (out[k].usable() &&
-          (best < 0 || out[k].track.length < out[static_cast<std::size_t>(best)].track.length)) {
-        best = static_cast<std::ptrdiff_t>(k);
+    if (open.empty()) break;
+    std::vector<LegTask> tasks;
+    for (const std::size_t k : open) {
+      for (std::size_t v = 0; v < kVariants; ++v) {
+        LegTask t;
+        t.a = segs[k].a;
+        t.b = segs[k].b;
+        const st::PaperVariant& var = st::kPaperVariants[v];
+        const double margin = var.margin_factor * distance(t.a, t.b) + st::kPaperMarginAbs * L;
+        t.roi = legRegion(t.a, t.b, margin, space.bounds);
+        t.repulsion_scale = var.repulsion_scale;
+        t.max_steps = request.options.max_steps != 0 ? request.options.max_steps
+                                                     : st::kPaperLegMaxSteps;
+        tasks.push_back(t);
       }
     }
-    if (best < 0) {
-      // Report the first variant's failure (the rule's repulsion), keep all traces.
-      const LegOutcome& o = out[s * kVariants];
+    const std::vector<LegOutcome> out =
+        runLegs(map, index, tasks, request.options, stop, executor);
+    for (std::size_t k = 0; k < out.size(); ++k) {
+      res.steps += out[k].track.steps;
+      res.submaps.push_back(legStats(task_id++, tasks[k], out[k]));
+    }
+    const bool stopped = stop.check() != StatusCode::Ok;
+    std::vector<Segment> next;
+    std::size_t oi = 0;
+    for (std::size_t k = 0; k < segs.size(); ++k) {
+      Segment& sg = segs[k];
+      if (sg.done) {
+        next.push_back(std::move(sg));
+        continue;
+      }
+      const std::size_t base_task = oi++ * kVariants;
+      std::ptrdiff_t best = -1;
+      for (std::size_t v = 0; v < kVariants; ++v) {
+        const std::size_t t = base_task + v;
+        if (out[t].usable() &&
+            (best < 0 || out[t].track.length < out[static_cast<std::size_t>(best)].track.length)) {
+          best = static_cast<std::ptrdiff_t>(t);
+        }
+      }
+      if (best >= 0) {
+        sg.curve = out[static_cast<std::size_t>(best)].track.points;
+        sg.done = true;
+        next.push_back(std::move(sg));
+        continue;
+      }
+      std::vector<AuxPoint> mid;
+      if (!stopped && sg.depth < st::kPaperMaxSubdivision) {
+        mid = auxPointsNewton(index, sg.a, sg.b, 1, 0.1);
+      }
+      if (!mid.empty()) {
+        next.push_back({sg.a, mid.front().p, sg.depth + 1, false, {}});
+        next.push_back({mid.front().p, sg.b, sg.depth + 1, false, {}});
+        continue;
+      }
+      // Report the rule's variant failure, keep all traces.
+      const LegOutcome& o = out[base_task];
       res.status = o.track.status == StatusCode::Ok ? StatusCode::InvalidPath : o.track.status;
       if (const StatusCode sc = stop.check(); sc != StatusCode::Ok) res.status = sc;
-      res.message = "paper: segment " + std::to_string(s) + " of " + std::to_string(segments) +
-                    " failed in all " + std::to_string(kVariants) +
-                    " variants (repulsion x region); first: " + std::string(statusName(o.track.status)) +
+      res.message = "paper: segment (" + std::to_string(sg.a.x) + ", " + std::to_string(sg.a.y) +
+                    ") -> (" + std::to_string(sg.b.x) + ", " + std::to_string(sg.b.y) +
+                    ") failed in all " + std::to_string(kVariants) +
+                    " variants (repulsion x region) after " + std::to_string(sg.depth) +
+                    " subdivisions; first: " + std::string(statusName(o.track.status)) +
                     (o.track.reason.empty() ? std::string() : ": " + o.track.reason);
       for (std::size_t v = 0; v < kVariants; ++v) {
-        const LegOutcome& f = out[s * kVariants + v];
+        const LegOutcome& f = out[base_task + v];
         res.failed_tracks.push_back({f.track.points, f.track.status, f.track.reason});
       }
       return res;
     }
-    const Polyline& pts = out[static_cast<std::size_t>(best)].track.points;
-    path.insert(path.end(), pts.begin() + 1, pts.end());
+    segs.swap(next);
   }
+  Polyline path{a};
+  for (const Segment& sg : segs) path.insert(path.end(), sg.curve.begin() + 1, sg.curve.end());
   path.back() = b;
   res.status = StatusCode::Ok;
   res.path = std::move(path);
