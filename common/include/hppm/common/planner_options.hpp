@@ -16,7 +16,7 @@ namespace hppm::common {
 enum class Strategy : std::uint8_t {
   Direct = 0,  ///< one HPPM curve A -> B on the whole map (paper sections III-IV)
   Paper = 1,   ///< auxiliary points + local confined maps + shortest combination (section V)
-  Robust = 2,  ///< Paper, then roadmap-guided HPPM legs, no_path proof, path shortening
+  Robust = 2,  ///< no_path proof + roadmap, HPPM legs on local confined maps, path shortening
 };
 
 /// "direct" | "paper" | "robust".
