@@ -64,3 +64,24 @@ add_test(NAME bench_core_smoke
   COMMAND bench_core --benchmark_filter=q00 --benchmark_min_time=0.001)
 set_tests_properties(bench_core_smoke PROPERTIES LABELS integration TIMEOUT 120
   ENVIRONMENT "HPPM_BENCH_REPETITIONS=1;HPPM_BENCH_MIN_TIME=0.001;HPPM_BENCH_DEADLINE_MS=2000")
+
+# --- bench_service (CLIENT): plan round trip through hppmd vs in-process, and throughput
+# with 1 vs 2 workers (see bench_service.cpp). Spawns hppmd itself (tests/system's
+# server_process.hpp), loopback profile, domains 196-198.
+find_package(benchmark REQUIRED)
+add_executable(bench_service bench_service.cpp)
+target_include_directories(bench_service PRIVATE ${PROJECT_SOURCE_DIR}/tests/system)
+target_link_libraries(bench_service PRIVATE
+  hppm::client hppm::common benchmark::benchmark Threads::Threads hppm_warnings)
+target_compile_definitions(bench_service PRIVATE
+  HPPM_TEST_DATA_DIR="${HPPM_TEST_DATA_DIR}"
+  HPPM_BENCH_BUILD_TYPE="${CMAKE_BUILD_TYPE}"
+  HPPMD_PATH="$<TARGET_FILE:hppmd>"
+  HPPM_LOOPBACK_PROFILE="${HPPM_LOOPBACK_PROFILE}"
+  HPPM_SYSTEST_LOG_DIR="${CMAKE_CURRENT_BINARY_DIR}")
+add_dependencies(bench_service hppmd)
+# Smoke run (no timing assertion): the service benchmark runs end to end.
+add_test(NAME bench_service_smoke
+  COMMAND bench_service --benchmark_min_time=0.001)
+set_tests_properties(bench_service_smoke PROPERTIES LABELS integration TIMEOUT 300
+  ENVIRONMENT "CYCLONEDDS_URI=file://${HPPM_LOOPBACK_PROFILE};HPPM_BENCH_BATCH=8")
