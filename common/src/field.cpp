@@ -56,8 +56,8 @@ inline V4 load4(const double* p) noexcept {
 
 HPPM_FIELD_CLONES
 Sums sumCircles(const double* __restrict cx, const double* __restrict cy,
-                const double* __restrict r2, const double* __restrict p, std::size_t n,
-                double x, double y) noexcept {
+                const double* __restrict r2, const double* __restrict p, std::size_t n, double x,
+                double y) noexcept {
   const V4 vx = {x, x, x, x};
   const V4 vy = {y, y, y, y};
   const V4 one = {1.0, 1.0, 1.0, 1.0};
@@ -100,8 +100,8 @@ Sums sumCircles(const double* __restrict cx, const double* __restrict cy,
 #pragma GCC diagnostic pop
 #else
 Sums sumCircles(const double* __restrict cx, const double* __restrict cy,
-                const double* __restrict r2, const double* __restrict p, std::size_t n,
-                double x, double y) noexcept {
+                const double* __restrict r2, const double* __restrict p, std::size_t n, double x,
+                double y) noexcept {
   double w[kLanes], gx[kLanes], gy[kLanes], mc[kLanes];
   for (std::size_t l = 0; l < kLanes; ++l) {
     w[l] = 0.0;
@@ -165,7 +165,9 @@ std::array<SuperellipseWall, 4> confiningWalls(const Bounds& rect, std::array<do
   return walls;
 }
 
-ObstacleField::ObstacleField() { build(); }
+ObstacleField::ObstacleField() {
+  build();
+}
 
 ObstacleField::ObstacleField(std::span<const Circle> circles, std::span<const double> repulsion,
                              std::span<const SuperellipseWall> walls)
@@ -202,8 +204,8 @@ void ObstacleField::build() {
   }
   wall_terms_.clear();
   for (const SuperellipseWall& w : walls_) {
-    wall_terms_.push_back({w.centre.x, w.centre.y, 1.0 / w.alpha, 1.0 / w.beta, 0.5 * w.p,
-                           std::max(1, w.eta)});
+    wall_terms_.push_back(
+        {w.centre.x, w.centre.y, 1.0 / w.alpha, 1.0 / w.beta, 0.5 * w.p, std::max(1, w.eta)});
     min_x = std::min(min_x, w.centre.x - w.alpha);
     max_x = std::max(max_x, w.centre.x + w.alpha);
     min_y = std::min(min_y, w.centre.y - w.beta);

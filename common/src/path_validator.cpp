@@ -12,7 +12,9 @@
 namespace hppm::common {
 namespace {
 
-Status invalid(std::string msg) { return {StatusCode::InvalidPath, std::move(msg)}; }
+Status invalid(std::string msg) {
+  return {StatusCode::InvalidPath, std::move(msg)};
+}
 
 std::string pointText(Vec2 p) {
   char buf[80];
@@ -29,12 +31,10 @@ Status check(const Bounds& bounds, const Polyline& path, Vec2 start, Vec2 goal,
     return invalid("path has " + std::to_string(path.size()) + " vertices (needs >= 2)");
   }
   if (!(path.front() == start)) {
-    return invalid("vertex 0 " + pointText(path.front()) + " is not the start " +
-                   pointText(start));
+    return invalid("vertex 0 " + pointText(path.front()) + " is not the start " + pointText(start));
   }
   if (!(path.back() == goal)) {
-    return invalid("last vertex " + pointText(path.back()) + " is not the goal " +
-                   pointText(goal));
+    return invalid("last vertex " + pointText(path.back()) + " is not the goal " + pointText(goal));
   }
   for (std::size_t i = 0; i < path.size(); ++i) {
     const Vec2 p = path[i];
@@ -46,15 +46,14 @@ Status check(const Bounds& bounds, const Polyline& path, Vec2 start, Vec2 goal,
                      " lies outside the (shrunk) bounds");
     }
     if (const std::ptrdiff_t c = point_hit(p); c >= 0) {
-      return invalid("vertex " + std::to_string(i) + " " + pointText(p) +
-                     " lies inside circle " + std::to_string(c));
+      return invalid("vertex " + std::to_string(i) + " " + pointText(p) + " lies inside circle " +
+                     std::to_string(c));
     }
   }
   for (std::size_t i = 0; i + 1 < path.size(); ++i) {
     if (const std::ptrdiff_t c = segment_hit(path[i], path[i + 1]); c >= 0) {
-      return invalid("segment " + std::to_string(i) + " (vertex " + std::to_string(i) +
-                     " -> " + std::to_string(i + 1) + ") intersects circle " +
-                     std::to_string(c));
+      return invalid("segment " + std::to_string(i) + " (vertex " + std::to_string(i) + " -> " +
+                     std::to_string(i + 1) + ") intersects circle " + std::to_string(c));
     }
   }
   return Status::ok();

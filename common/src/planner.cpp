@@ -32,14 +32,14 @@ Status checkPoint(const PreparedMap& map, Vec2 p, const char* name, StatusCode n
                           numberText(b.max.y) + "] (shrunk by the robot radius)"};
   }
   if (const std::ptrdiff_t c = map.data().grid.firstContaining(p); c >= 0) {
-    return {not_free, where + " lies inside circles[" + std::to_string(c) +
-                          "] (grown by the robot radius)"};
+    return {not_free,
+            where + " lies inside circles[" + std::to_string(c) + "] (grown by the robot radius)"};
   }
   return Status::ok();
 }
 
-PlanResult dispatch(const PreparedMap& map, const PlanRequest& request,
-                    const StopCondition& stop, TaskExecutor& executor) {
+PlanResult dispatch(const PreparedMap& map, const PlanRequest& request, const StopCondition& stop,
+                    TaskExecutor& executor) {
   switch (request.options.strategy) {
     case Strategy::Paper:
 #ifdef HPPM_HAVE_PAPER_STRATEGY

@@ -19,9 +19,12 @@ Status bad(const char* field, const std::string& what) {
 
 std::string_view strategyName(Strategy s) noexcept {
   switch (s) {
-    case Strategy::Direct: return "direct";
-    case Strategy::Paper: return "paper";
-    case Strategy::Robust: return "robust";
+    case Strategy::Direct:
+      return "direct";
+    case Strategy::Paper:
+      return "paper";
+    case Strategy::Robust:
+      return "robust";
   }
   return "unknown";
 }

@@ -12,8 +12,7 @@ Result<std::shared_ptr<const PreparedMap>> PreparedMap::build(Map map) {
   auto data = std::make_unique<detail::PreparedMapData>(space.circles);
   data->origin = space.bounds.min;
   data->scale = std::max(space.bounds.width(), space.bounds.height());
-  data->norm_bounds = {data->toNormalised(space.bounds.min),
-                       data->toNormalised(space.bounds.max)};
+  data->norm_bounds = {data->toNormalised(space.bounds.min), data->toNormalised(space.bounds.max)};
   data->norm_circles.reserve(space.circles.size());
   for (const Circle& c : space.circles) {
     const Vec2 u = data->toNormalised({c.x, c.y});
@@ -24,12 +23,15 @@ Result<std::shared_ptr<const PreparedMap>> PreparedMap::build(Map map) {
   return std::shared_ptr<const PreparedMap>(new PreparedMap(std::move(data)));
 }
 
-PreparedMap::PreparedMap(std::unique_ptr<detail::PreparedMapData> data)
-    : data_(std::move(data)) {}
+PreparedMap::PreparedMap(std::unique_ptr<detail::PreparedMapData> data) : data_(std::move(data)) {}
 PreparedMap::~PreparedMap() = default;
 
-const Map& PreparedMap::map() const noexcept { return data_->map; }
-const ConfigSpace& PreparedMap::space() const noexcept { return data_->space; }
+const Map& PreparedMap::map() const noexcept {
+  return data_->map;
+}
+const ConfigSpace& PreparedMap::space() const noexcept {
+  return data_->space;
+}
 
 bool PreparedMap::isFree(Vec2 p) const noexcept {
   return data_->space.bounds.contains(p) && data_->grid.pointFree(p);

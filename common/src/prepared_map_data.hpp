@@ -13,13 +13,13 @@ namespace hppm::common::detail {
 /// and scale = their longer side, so the configuration-space bounds become
 /// [0, w/scale] x [0, h/scale] inside the unit square and circles stay circles.
 struct PreparedMapData {
-  Map map;                         ///< as given
-  ConfigSpace space;               ///< grown circles, shrunk bounds (map frame)
-  Vec2 origin;                     ///< normalisation origin (map frame)
-  double scale = 1.0;              ///< normalisation scale (map units per normalised unit)
+  Map map;                           ///< as given
+  ConfigSpace space;                 ///< grown circles, shrunk bounds (map frame)
+  Vec2 origin;                       ///< normalisation origin (map frame)
+  double scale = 1.0;                ///< normalisation scale (map units per normalised unit)
   std::vector<Circle> norm_circles;  ///< space.circles in the normalised frame
-  Bounds norm_bounds;              ///< space.bounds in the normalised frame
-  CircleGrid grid;                 ///< over space.circles (map frame), exact queries
+  Bounds norm_bounds;                ///< space.bounds in the normalised frame
+  CircleGrid grid;                   ///< over space.circles (map frame), exact queries
 
   explicit PreparedMapData(std::vector<Circle> grown) : grid(grown) {}
 

@@ -133,8 +133,7 @@ double signedSide(Vec2 a, Vec2 b, Vec2 c) noexcept {
 }
 
 std::vector<double> obstacleRepulsions(std::span<const Circle> circles, Vec2 a, Vec2 b,
-                                       const RepulsionOverrides& overrides,
-                                       const Bounds* confine) {
+                                       const RepulsionOverrides& overrides, const Bounds* confine) {
   const double s = linearScale(a, b);
   const double len = distance(a, b);
   const std::size_t n = circles.size();
@@ -152,8 +151,10 @@ std::vector<double> obstacleRepulsions(std::span<const Circle> circles, Vec2 a, 
     if (confine != nullptr && wall_sign[k] == 0.0) {
       // A circle reaching outside the rectangle touches the wall piece there (legWalls()),
       // whose sign is the side of the line AB at that point of the boundary.
-      const Vec2 touch[4] = {{c.x, confine->min.y}, {confine->max.x, c.y},
-                             {c.x, confine->max.y}, {confine->min.x, c.y}};
+      const Vec2 touch[4] = {{c.x, confine->min.y},
+                             {confine->max.x, c.y},
+                             {c.x, confine->max.y},
+                             {confine->min.x, c.y}};
       const bool touches[4] = {c.y - c.r <= confine->min.y, c.x + c.r >= confine->max.x,
                                c.y + c.r >= confine->max.y, c.x - c.r <= confine->min.x};
       for (int j = 0; j < 4; ++j) {
@@ -272,8 +273,8 @@ std::vector<SuperellipseWall> legWalls(const Bounds& rect, Vec2 a, Vec2 b,
   return walls;
 }
 
-ObstacleField makeLegField(std::span<const Circle> circles, const Bounds* confine, Vec2 a,
-                           Vec2 b, const RepulsionOverrides& overrides) {
+ObstacleField makeLegField(std::span<const Circle> circles, const Bounds* confine, Vec2 a, Vec2 b,
+                           const RepulsionOverrides& overrides) {
   const std::vector<double> p = obstacleRepulsions(circles, a, b, overrides, confine);
   if (confine == nullptr) return ObstacleField(circles, p);
   const std::vector<SuperellipseWall> walls = legWalls(*confine, a, b, overrides);

@@ -46,9 +46,9 @@ std::array<double, 4> wallRepulsions(const Bounds& rect, Vec2 a, Vec2 b,
 std::vector<SuperellipseWall> legWalls(const Bounds& rect, Vec2 a, Vec2 b,
                                        const RepulsionOverrides& overrides);
 
-/// The field of one leg (prefer this to assembling one by hand): the given circles with the rule's repulsions, confined by four
-/// walls around `confine` when it is given.
-ObstacleField makeLegField(std::span<const Circle> circles, const Bounds* confine, Vec2 a,
-                           Vec2 b, const RepulsionOverrides& overrides);
+/// The field of one leg (prefer this to assembling one by hand): the given circles with the rule's
+/// repulsions, confined by four walls around `confine` when it is given.
+ObstacleField makeLegField(std::span<const Circle> circles, const Bounds* confine, Vec2 a, Vec2 b,
+                           const RepulsionOverrides& overrides);
 
 }  // namespace hppm::common::detail

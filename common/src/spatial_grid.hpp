@@ -15,7 +15,7 @@ namespace hppm::common::detail {
 /// overlaps, so any point of a disk is found through the cell that contains the point.
 /// Tests are exact (closed disks): "free" means strictly outside every circle.
 class CircleGrid {
-public:
+ public:
   explicit CircleGrid(std::span<const Circle> circles);
 
   /// Index of the lowest-numbered circle whose closed disk contains p, or -1.
@@ -29,7 +29,7 @@ public:
 
   std::size_t size() const noexcept { return x_.size(); }
 
-private:
+ private:
   template <typename Visit>
   void forEachCellOnSegment(Vec2 a, Vec2 b, Visit&& visit) const noexcept;
   bool hitsSegment(std::uint32_t i, Vec2 a, Vec2 b) const noexcept;

@@ -18,12 +18,12 @@
 
 namespace hppm::common::detail {
 
-PlanResult planDirect(const PreparedMap& map, const PlanRequest& request,
-                      const StopCondition& stop, TaskExecutor& executor);
-PlanResult planPaper(const PreparedMap& map, const PlanRequest& request,
-                     const StopCondition& stop, TaskExecutor& executor);
-PlanResult planRobust(const PreparedMap& map, const PlanRequest& request,
-                      const StopCondition& stop, TaskExecutor& executor);
+PlanResult planDirect(const PreparedMap& map, const PlanRequest& request, const StopCondition& stop,
+                      TaskExecutor& executor);
+PlanResult planPaper(const PreparedMap& map, const PlanRequest& request, const StopCondition& stop,
+                     TaskExecutor& executor);
+PlanResult planRobust(const PreparedMap& map, const PlanRequest& request, const StopCondition& stop,
+                      TaskExecutor& executor);
 
 /// Traces one HPPM leg a -> b given in the MAP frame, on `norm_circles` (normalised frame:
 /// all of map.data().norm_circles, or a local subset) with the repulsion rule and the
@@ -31,9 +31,9 @@ PlanResult planRobust(const PreparedMap& map, const PlanRequest& request,
 /// the map's normalised bounds). The tracker also keeps every point inside confine_norm.
 /// The returned points are in the map frame; when Ok, front() == a and back() == b exactly.
 /// a and b must be free and distinct.
-TrackResult traceLeg(const PreparedMap& map, Vec2 a, Vec2 b,
-                     std::span<const Circle> norm_circles, const Bounds* confine_norm,
-                     const PlannerOptions& options, const StopCondition& stop);
+TrackResult traceLeg(const PreparedMap& map, Vec2 a, Vec2 b, std::span<const Circle> norm_circles,
+                     const Bounds* confine_norm, const PlannerOptions& options,
+                     const StopCondition& stop);
 
 /// The StopCondition of a request: the caller's, tightened by options.deadline_ms.
 StopCondition requestStop(const StopCondition& stop, const PlannerOptions& options);

@@ -7,9 +7,9 @@
 
 namespace hppm::common::detail {
 
-TrackResult traceLeg(const PreparedMap& map, Vec2 a, Vec2 b,
-                     std::span<const Circle> norm_circles, const Bounds* confine_norm,
-                     const PlannerOptions& options, const StopCondition& stop) {
+TrackResult traceLeg(const PreparedMap& map, Vec2 a, Vec2 b, std::span<const Circle> norm_circles,
+                     const Bounds* confine_norm, const PlannerOptions& options,
+                     const StopCondition& stop) {
   const PreparedMapData& d = map.data();
   const Bounds confine = confine_norm != nullptr ? *confine_norm : d.norm_bounds;
   const Vec2 an = d.toNormalised(a);
@@ -21,8 +21,10 @@ TrackResult traceLeg(const PreparedMap& map, Vec2 a, Vec2 b,
   topt.initial_step = options.initial_step;
   // Rounding of the normalisation may put an endpoint on the bounds a hair outside.
   Bounds keep = confine;
-  keep.min = {std::min(keep.min.x, std::min(an.x, bn.x)), std::min(keep.min.y, std::min(an.y, bn.y))};
-  keep.max = {std::max(keep.max.x, std::max(an.x, bn.x)), std::max(keep.max.y, std::max(an.y, bn.y))};
+  keep.min = {std::min(keep.min.x, std::min(an.x, bn.x)),
+              std::min(keep.min.y, std::min(an.y, bn.y))};
+  keep.max = {std::max(keep.max.x, std::max(an.x, bn.x)),
+              std::max(keep.max.y, std::max(an.y, bn.y))};
   topt.keep_inside = keep;
   TrackResult tr = trackCurve(field, an, bn, topt, stop);
   for (Vec2& p : tr.points) p = d.toMap(p);
@@ -37,14 +39,14 @@ StopCondition requestStop(const StopCondition& stop, const PlannerOptions& optio
   const auto budget = std::chrono::duration_cast<StopCondition::Clock::duration>(
       std::chrono::duration<double, std::milli>(options.deadline_ms));
   const auto now = StopCondition::Clock::now();
-  const auto mine =
-      budget >= StopCondition::Clock::time_point::max() - now ? StopCondition::Clock::time_point::max()
-                                                              : now + budget;
+  const auto mine = budget >= StopCondition::Clock::time_point::max() - now
+                        ? StopCondition::Clock::time_point::max()
+                        : now + budget;
   return {std::min(stop.deadline(), mine), stop.token()};
 }
 
-PlanResult planDirect(const PreparedMap& map, const PlanRequest& request,
-                      const StopCondition& stop, TaskExecutor& /*executor*/) {
+PlanResult planDirect(const PreparedMap& map, const PlanRequest& request, const StopCondition& stop,
+                      TaskExecutor& /*executor*/) {
   PlanResult res;
   res.strategy = Strategy::Direct;
   const auto t0 = std::chrono::steady_clock::now();

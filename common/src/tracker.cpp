@@ -29,7 +29,9 @@ inline V3 cross3(const V3& a, const V3& b) noexcept {
 inline double dot3(const V3& a, const V3& b) noexcept {
   return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
 }
-inline double norm3(const V3& a) noexcept { return std::sqrt(dot3(a, a)); }
+inline double norm3(const V3& a) noexcept {
+  return std::sqrt(dot3(a, a));
+}
 
 std::string fmt(double v) {
   char buf[32];
@@ -45,21 +47,26 @@ std::string fmtPoint(double x, double y) {
 // Why one attempt of a step failed.
 enum class Failure {
   None,
-  PredictorBlocked,   // predictor in a prohibited area (eq. 8 division by zero)
-  CorrectorBlocked,   // a Newton iterate entered a prohibited area
-  Outside,            // left the keep_inside box
-  Diverged,           // no convergence within j_max or a Newton step larger than the sphere
-  Singular,           // near-singular augmented Jacobian
-  Backward,           // converged behind the centre: reversion onto the traced curve
-  Turn,               // tangent or chord turned too sharply: jumped or near a singular point
-  ChordBlocked,       // the straight chord to the new point cuts a circle
+  PredictorBlocked,  // predictor in a prohibited area (eq. 8 division by zero)
+  CorrectorBlocked,  // a Newton iterate entered a prohibited area
+  Outside,           // left the keep_inside box
+  Diverged,          // no convergence within j_max or a Newton step larger than the sphere
+  Singular,          // near-singular augmented Jacobian
+  Backward,          // converged behind the centre: reversion onto the traced curve
+  Turn,              // tangent or chord turned too sharply: jumped or near a singular point
+  ChordBlocked,      // the straight chord to the new point cuts a circle
   kCount
 };
 
-constexpr const char* kFailureNames[] = {
-    "none",          "predictor in prohibited area", "corrector in prohibited area",
-    "left bounds",   "corrector diverged",           "singular Jacobian",
-    "reversion",     "sharp turn",                   "chord cuts an obstacle"};
+constexpr const char* kFailureNames[] = {"none",
+                                         "predictor in prohibited area",
+                                         "corrector in prohibited area",
+                                         "left bounds",
+                                         "corrector diverged",
+                                         "singular Jacobian",
+                                         "reversion",
+                                         "sharp turn",
+                                         "chord cuts an obstacle"};
 
 StatusCode statusOf(Failure f) {
   switch (f) {
@@ -81,7 +88,7 @@ StatusCode statusOf(Failure f) {
 }
 
 class Tracer {
-public:
+ public:
   Tracer(const ObstacleField& field, const Homotopy& hm, const TrackOptions& options)
       : field_(field), hm_(hm), options_(options) {
     len_ = hm.leg_length;
@@ -129,8 +136,7 @@ public:
       const V3 row2{hm_.m2 + s.wx, -1.0 + s.wy, a2_};
       const double n2 = std::hypot(row2[0], row2[1]);
       // Eq. 14, scale-aware: residuals as distances to the surfaces H1=0, H2=0, S=0.
-      if (std::abs(h1) < tol * n1_ && std::abs(h2) < tol * n2 &&
-          std::abs(sph) < tol * 2.0 * r) {
+      if (std::abs(h1) < tol * n1_ && std::abs(h2) < tol * n2 && std::abs(sph) < tol * 2.0 * r) {
         out = {z, s};
         iterations = j;
         return Failure::None;
@@ -139,8 +145,8 @@ public:
       const V3 row3{2.0 * d[0], 2.0 * d[1], 2.0 * d[2]};
       const V3 bc = cross3(row2, row3);
       const double det = dot3(row1, bc);
-      if (!(std::abs(det) > tuning::kSingularJacobianRcond * norm3(row1) * norm3(row2) *
-                                norm3(row3))) {
+      if (!(std::abs(det) >
+            tuning::kSingularJacobianRcond * norm3(row1) * norm3(row2) * norm3(row3))) {
         return Failure::Singular;
       }
       const V3 ca = cross3(row3, row1);
@@ -236,8 +242,8 @@ TrackResult trackCurve(const ObstacleField& field, Vec2 start, Vec2 goal,
     return fail(std::move(res), StatusCode::InvalidRequest,
                 "goal " + fmtPoint(goal.x, goal.y) + " lies in a prohibited area");
   }
-  if (options.keep_inside && (!options.keep_inside->contains(start) ||
-                              !options.keep_inside->contains(goal))) {
+  if (options.keep_inside &&
+      (!options.keep_inside->contains(start) || !options.keep_inside->contains(goal))) {
     return fail(std::move(res), StatusCode::InvalidRequest, "start or goal outside keep_inside");
   }
 
@@ -302,8 +308,7 @@ TrackResult trackCurve(const ObstacleField& field, Vec2 start, Vec2 goal,
     if (res.steps % tuning::kStopPollInterval == 0) {
       const StatusCode sc = stop.check();
       if (sc != StatusCode::Ok) {
-        return finish(sc, std::string(sc == StatusCode::Timeout ? "deadline passed"
-                                                                : "cancelled") +
+        return finish(sc, std::string(sc == StatusCode::Timeout ? "deadline passed" : "cancelled") +
                               " after " + std::to_string(res.steps) + " steps at " +
                               fmtPoint(cur.z[0], cur.z[1]));
       }
@@ -343,11 +348,20 @@ TrackResult trackCurve(const ObstacleField& field, Vec2 start, Vec2 goal,
       Failure f = tr.correct(cur.z, r, zp, next, iterations);
       if (options.fault != TrackOptions::Fault::None && res.steps >= options.fault_step) {
         switch (options.fault) {
-          case TrackOptions::Fault::PredictorBlocked: f = Failure::PredictorBlocked; break;
-          case TrackOptions::Fault::CorrectorDiverged: f = Failure::Diverged; break;
-          case TrackOptions::Fault::SingularJacobian: f = Failure::Singular; break;
-          case TrackOptions::Fault::Reversion: f = Failure::Backward; break;
-          case TrackOptions::Fault::None: break;
+          case TrackOptions::Fault::PredictorBlocked:
+            f = Failure::PredictorBlocked;
+            break;
+          case TrackOptions::Fault::CorrectorDiverged:
+            f = Failure::Diverged;
+            break;
+          case TrackOptions::Fault::SingularJacobian:
+            f = Failure::Singular;
+            break;
+          case TrackOptions::Fault::Reversion:
+            f = Failure::Backward;
+            break;
+          case TrackOptions::Fault::None:
+            break;
         }
       }
       if (f == Failure::None) {
@@ -435,8 +449,8 @@ TrackResult trackCurve(const ObstacleField& field, Vec2 start, Vec2 goal,
       return finish(StatusCode::LambdaDiverged,
                     std::string(lambda_out ? "lambda left [-span, 1 + span]"
                                            : "curve left the region around the map") +
-                        " at " + fmtPoint(cur.z[0], cur.z[1]) +
-                        " (lambda " + fmt(cur.z[2] / len) + ")");
+                        " at " + fmtPoint(cur.z[0], cur.z[1]) + " (lambda " + fmt(cur.z[2] / len) +
+                        ")");
     }
     // Stagnation / cycling: no progress toward B over a window.
     const double dist = std::hypot(cur.z[0] - goal.x, cur.z[1] - goal.y);
@@ -450,9 +464,9 @@ TrackResult trackCurve(const ObstacleField& field, Vec2 start, Vec2 goal,
       if (arc_since_best > stagnation_arc || steps_since_best > tuning::kStagnationSteps) {
         return finish(StatusCode::Stagnation,
                       "no progress toward the goal over " + std::to_string(steps_since_best) +
-                          " steps (arc " + fmt(arc_since_best) + "), closest " +
-                          fmt(best_dist) + ", now at " + fmtPoint(cur.z[0], cur.z[1]) +
-                          " (lambda " + fmt(cur.z[2] / len) + ")");
+                          " steps (arc " + fmt(arc_since_best) + "), closest " + fmt(best_dist) +
+                          ", now at " + fmtPoint(cur.z[0], cur.z[1]) + " (lambda " +
+                          fmt(cur.z[2] / len) + ")");
       }
     }
   }

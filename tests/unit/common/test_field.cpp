@@ -90,8 +90,8 @@ TEST(Field, ProhibitedAreasAreReportedNotNaN) {
   const std::vector<Circle> c{{0.5, 0.5, 0.1}};
   const std::vector<double> p{1.0};
   ObstacleField f(c, p);
-  EXPECT_TRUE(f.evaluate(0.5, 0.5).blocked());   // centre
-  EXPECT_TRUE(f.evaluate(0.6, 0.5).blocked());   // boundary: C = 0
+  EXPECT_TRUE(f.evaluate(0.5, 0.5).blocked());  // centre
+  EXPECT_TRUE(f.evaluate(0.6, 0.5).blocked());  // boundary: C = 0
   EXPECT_TRUE(f.evaluate(0.55, 0.52).blocked());
   EXPECT_FALSE(f.evaluate(0.61, 0.5).blocked());
   EXPECT_TRUE(f.evaluate(std::nan(""), 0.5).blocked());
@@ -173,8 +173,8 @@ TEST(Repulsion, SignsFollowTheSideOfTheLine) {
 TEST(Repulsion, OverlappingCirclesShareOneSign) {
   const Vec2 a{0.0, 0.5}, b{1.0, 0.5};
   // A chain of overlapping circles straddling the line, mostly above it.
-  const std::vector<Circle> c{{0.5, 0.49, 0.02}, {0.5, 0.52, 0.02}, {0.5, 0.55, 0.02},
-                              {0.2, 0.3, 0.02}};
+  const std::vector<Circle> c{
+      {0.5, 0.49, 0.02}, {0.5, 0.52, 0.02}, {0.5, 0.55, 0.02}, {0.2, 0.3, 0.02}};
   const auto cl = detail::clusterCircles(c);
   EXPECT_EQ(cl[0], cl[1]);
   EXPECT_EQ(cl[1], cl[2]);

@@ -107,9 +107,9 @@ TEST(Planner, RobotRadiusGrowsCircles) {
   Map m = simpleMap();
   m.robot_radius = 0.05;
   auto pm = prepare(m);
-  EXPECT_FALSE(pm->isFree({0.5, 0.64}));   // within 0.1 + 0.05
+  EXPECT_FALSE(pm->isFree({0.5, 0.64}));  // within 0.1 + 0.05
   EXPECT_TRUE(pm->isFree({0.5, 0.66}));
-  EXPECT_FALSE(pm->isFree({0.02, 0.5}));   // bounds shrunk by 0.05
+  EXPECT_FALSE(pm->isFree({0.02, 0.5}));  // bounds shrunk by 0.05
   EXPECT_EQ(pm->isFree({0.3, 0.3}), isFree(pm->space(), {0.3, 0.3}));
   EXPECT_EQ(PreparedMap::build(Map{}).status().code(), StatusCode::InvalidMap);
 }

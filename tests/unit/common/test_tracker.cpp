@@ -54,10 +54,12 @@ TEST(Homotopy, GradientsMatchFiniteDifferences) {
   const double x = 0.62, y = 0.41, lam = 0.3, e = 1e-6;
   const FieldSample s = f.evaluate(x, y);
   const auto g2 = h.gradH2(s);
-  const double dx = (h.h2(x + e, y, lam, f.evaluate(x + e, y)) -
-                     h.h2(x - e, y, lam, f.evaluate(x - e, y))) / (2 * e);
-  const double dy = (h.h2(x, y + e, lam, f.evaluate(x, y + e)) -
-                     h.h2(x, y - e, lam, f.evaluate(x, y - e))) / (2 * e);
+  const double dx =
+      (h.h2(x + e, y, lam, f.evaluate(x + e, y)) - h.h2(x - e, y, lam, f.evaluate(x - e, y))) /
+      (2 * e);
+  const double dy =
+      (h.h2(x, y + e, lam, f.evaluate(x, y + e)) - h.h2(x, y - e, lam, f.evaluate(x, y - e))) /
+      (2 * e);
   const double dl = (h.h2(x, y, lam + e, s) - h.h2(x, y, lam - e, s)) / (2 * e);
   EXPECT_NEAR(g2[0], dx, 1e-6);
   EXPECT_NEAR(g2[1], dy, 1e-6);
@@ -91,10 +93,10 @@ TEST(Tracker, EmptyMapTracesTheStraightSegmentAndLandsOnB) {
 
 TEST(Tracker, SecondAndFourthQuadrantGoals) {
   ObstacleField empty;
-  for (auto [a, b] : {std::pair{Vec2{0.9, 0.1}, Vec2{0.1, 0.9}},
-                      std::pair{Vec2{0.2, 0.8}, Vec2{0.7, 0.3}},
-                      std::pair{Vec2{0.2, 0.5}, Vec2{0.8, 0.5}},  // axis-aligned
-                      std::pair{Vec2{0.5, 0.9}, Vec2{0.5, 0.1}}}) {
+  for (auto [a, b] :
+       {std::pair{Vec2{0.9, 0.1}, Vec2{0.1, 0.9}}, std::pair{Vec2{0.2, 0.8}, Vec2{0.7, 0.3}},
+        std::pair{Vec2{0.2, 0.5}, Vec2{0.8, 0.5}},  // axis-aligned
+        std::pair{Vec2{0.5, 0.9}, Vec2{0.5, 0.1}}}) {
     const TrackResult r = trackCurve(empty, a, b, {}, StopCondition{});
     ASSERT_EQ(r.status, StatusCode::Ok) << r.reason;
     EXPECT_TRUE(r.points.back() == b);
@@ -128,7 +130,8 @@ TEST(Tracker, GoesRoundAnObstacleOnTheLine) {
     const Vec2 p = r.points[i];
     const FieldSample s = f.evaluate(p);
     EXPECT_LT(std::abs(h.h1(p.x, p.y, r.lambdas[i])), 1e-5) << i;
-    EXPECT_LT(std::abs(h.h2(p.x, p.y, r.lambdas[i], s)), 1e-5 * std::max(1.0, std::hypot(s.wx, s.wy)))
+    EXPECT_LT(std::abs(h.h2(p.x, p.y, r.lambdas[i], s)),
+              1e-5 * std::max(1.0, std::hypot(s.wx, s.wy)))
         << i;
   }
 }
@@ -195,8 +198,8 @@ TEST(TrackerFailure, CancelledToken) {
   ObstacleField empty;
   CancelToken token;
   token.cancel();
-  const TrackResult r =
-      trackCurve(empty, {0.0, 0.0}, {1.0, 1.0}, {}, StopCondition(StopCondition::Clock::time_point::max(), token));
+  const TrackResult r = trackCurve(empty, {0.0, 0.0}, {1.0, 1.0}, {},
+                                   StopCondition(StopCondition::Clock::time_point::max(), token));
   EXPECT_EQ(r.status, StatusCode::Cancelled);
   EXPECT_FALSE(r.reason.empty());
 }
@@ -291,7 +294,8 @@ TEST(TrackerFailure, InjectedFaultsMapToTheirStatus) {
 TEST(Tracker, ChordsStayFreeOnACluttered_field) {
   // Many small circles close to the line: every accepted chord is checked free.
   std::vector<Circle> c;
-  for (int i = 0; i < 20; ++i) c.push_back({0.1 + 0.04 * i, 0.5 + ((i % 2) ? 0.012 : -0.012), 0.01});
+  for (int i = 0; i < 20; ++i)
+    c.push_back({0.1 + 0.04 * i, 0.5 + ((i % 2) ? 0.012 : -0.012), 0.01});
   const Vec2 a{0.02, 0.5}, b{0.98, 0.5};
   const ObstacleField f = legField(c, a, b);
   TrackOptions opt;

@@ -30,11 +30,11 @@ class CircleGrid;  // uniform grid over circles (spatial_grid.hpp, private)
 
 /// One superellipse wall (eq. 16) with its repulsion parameter (eq. 15).
 struct SuperellipseWall {
-  Vec2 centre;        ///< (x_j, y_j)
-  double alpha = 1.0; ///< half-width along x
-  double beta = 1.0;  ///< half-height along y
-  int eta = 4;        ///< corner exponent; R uses the power 2*eta (eta >= 1)
-  double p = 0.0;     ///< repulsion parameter p_j
+  Vec2 centre;         ///< (x_j, y_j)
+  double alpha = 1.0;  ///< half-width along x
+  double beta = 1.0;   ///< half-height along y
+  int eta = 4;         ///< corner exponent; R uses the power 2*eta (eta >= 1)
+  double p = 0.0;      ///< repulsion parameter p_j
 };
 
 /// Four walls just outside `rect` (gap tuning::kWallGap) that confine it: their prohibited
@@ -58,7 +58,7 @@ struct FieldSample {
 /// with its own repulsion parameter. Coordinates are in whatever frame the caller uses
 /// (the planner uses the normalised frame, see tuning.hpp).
 class ObstacleField {
-public:
+ public:
   /// An empty field (W = 0 everywhere).
   ObstacleField();
   /// `circles[i]` gets repulsion `repulsion[i]` (sizes must match; circles with r > 0).
@@ -90,7 +90,7 @@ public:
   /// degenerate box at the origin).
   const Bounds& extent() const noexcept { return extent_; }
 
-private:
+ private:
   void build();
 
   std::vector<Circle> circles_;

@@ -32,13 +32,13 @@ namespace hppm::common {
 
 /// The homotopy of one leg A -> B on one field.
 struct Homotopy {
-  Vec2 start;             ///< A
-  Vec2 goal;              ///< B
-  double m1 = -4.0;       ///< slope of L1
-  double m2 = -1.0;       ///< slope of L2
-  double q = 0.0;         ///< Q = W(B)
-  double f1_start = 0.0;  ///< f1(A)
-  double f2_start = 0.0;  ///< f2(A)
+  Vec2 start;               ///< A
+  Vec2 goal;                ///< B
+  double m1 = -4.0;         ///< slope of L1
+  double m2 = -1.0;         ///< slope of L2
+  double q = 0.0;           ///< Q = W(B)
+  double f1_start = 0.0;    ///< f1(A)
+  double f2_start = 0.0;    ///< f2(A)
   double leg_length = 0.0;  ///< |AB|
 
   /// Builds the homotopy: slopes from the quadrant of B - A, Q = W(B), f_i(A).
@@ -48,9 +48,7 @@ struct Homotopy {
   double l1(double x, double y) const noexcept { return -y + m1 * (x - goal.x) + goal.y; }
   double l2(double x, double y) const noexcept { return -y + m2 * (x - goal.x) + goal.y; }
   /// f2 from a field sample taken at (x, y).
-  double f2(double x, double y, const FieldSample& s) const noexcept {
-    return l2(x, y) + s.w - q;
-  }
+  double f2(double x, double y, const FieldSample& s) const noexcept { return l2(x, y) + s.w - q; }
   /// H1, H2 at (x, y, lambda) (eq. 6).
   double h1(double x, double y, double lambda) const noexcept {
     return l1(x, y) - (1.0 - lambda) * f1_start;
@@ -85,8 +83,13 @@ struct TrackOptions {
   double newton_tolerance = 0.0;
   /// Fault injection for tests: from step `fault_step` on, every attempt of a step fails
   /// in the given way, which drives the retry machinery to the matching status.
-  enum class Fault : std::uint8_t { None, PredictorBlocked, CorrectorDiverged, SingularJacobian,
-                                    Reversion };
+  enum class Fault : std::uint8_t {
+    None,
+    PredictorBlocked,
+    CorrectorDiverged,
+    SingularJacobian,
+    Reversion
+  };
   Fault fault = Fault::None;
   std::uint32_t fault_step = 0;
 };
