@@ -41,7 +41,11 @@ int baseResolution(const ConfigSpace& space) {
   for (const Circle& c : space.circles) r.push_back(c.r);
   std::nth_element(r.begin(), r.begin() + static_cast<std::ptrdiff_t>(r.size() / 2), r.end());
   const double median = r[r.size() / 2];
-  const double cells = L / (st::kCellsPerMedianRadius * median);
+  // Sparse maps: gaps are about the mean spacing, far wider than the circles themselves.
+  const double spacing = std::sqrt(space.bounds.width() * space.bounds.height() /
+                                   static_cast<double>(space.circles.size()));
+  const double feature = std::max(median, st::kSpacingFraction * spacing);
+  const double cells = L / (st::kCellsPerMedianRadius * feature);
   int n = st::kMinRoadmapCells;
   while (n < st::kMaxRoadmapCells && n * std::sqrt(2.0) < cells) n *= 2;
   return n;

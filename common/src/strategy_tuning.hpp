@@ -17,6 +17,10 @@ inline constexpr double kClearance = 1e-9;
 /// per side, rounded to a power of two: cells about one median radius wide resolve the
 /// typical gap between obstacles (the lattice's exact edges thread narrower ones).
 inline constexpr double kCellsPerMedianRadius = 1.0;
+/// ... but never finer than kSpacingFraction of the mean spacing between circle centres
+/// (sqrt(area / n)): on a sparse map of tiny circles the gaps are wide and a coarse lattice
+/// (whose edges are checked exactly) finds them.
+inline constexpr double kSpacingFraction = 0.25;
 inline constexpr int kMinRoadmapCells = 64;
 /// Finest resolution (cells per side). 2048^2 cells need ~55 MB of per-query arrays.
 inline constexpr int kMaxRoadmapCells = 2048;
