@@ -33,5 +33,6 @@ install(FILES ${PROJECT_SOURCE_DIR}/config/hppmd.json
               ${PROJECT_SOURCE_DIR}/config/cyclonedds-host.xml
               ${PROJECT_SOURCE_DIR}/config/cyclonedds-container.xml
         DESTINATION ${CMAKE_INSTALL_DATADIR}/hppm)
-file(GLOB HPPM_SAMPLE_MAPS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/data/maps/*.map.json)
+file(GLOB HPPM_SAMPLE_MAPS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/data/maps/*.map.json
+                                             ${PROJECT_SOURCE_DIR}/tests/data/maps/*.queries.json)
 install(FILES ${HPPM_SAMPLE_MAPS} DESTINATION ${CMAKE_INSTALL_DATADIR}/hppm/maps)

@@ -1,0 +1,34 @@
+# hppm container image: hppmd (the planning daemon) and the hppm CLI.
+# Build from the repository root:  docker build -f docker/Dockerfile -t hppm:latest .
+#
+# Stage 1 builds with exactly the set-up script the README uses (.ci/install-deps.sh), so
+# what CI proves about that script is what this image relies on. Stage 2 holds only the
+# installed tree and the runtime packages (HPPM_DEPS=runtime), and runs as a non-root user.
+
+FROM debian:bookworm AS build
+WORKDIR /src
+# The set-up script first, alone, so the package layer is cached across source changes.
+COPY .ci/install-deps.sh .ci/install-deps.sh
+RUN bash .ci/install-deps.sh && rm -rf /var/lib/apt/lists/*
+COPY . .
+RUN cmake -S . -B /tmp/build -DCMAKE_BUILD_TYPE=Release \
+          -DHPPM_BUILD_TESTS=OFF -DHPPM_BUILD_BENCH=OFF \
+ && cmake --build /tmp/build -j"$(nproc)" \
+ && cmake --install /tmp/build --prefix /opt/hppm
+
+FROM debian:bookworm-slim AS runtime
+COPY .ci/install-deps.sh /tmp/install-deps.sh
+RUN HPPM_DEPS=runtime bash /tmp/install-deps.sh \
+ && rm -rf /var/lib/apt/lists/* /tmp/install-deps.sh \
+ && useradd --system --uid 10001 --user-group --no-create-home --shell /usr/sbin/nologin hppm
+COPY --from=build /opt/hppm /opt/hppm
+# share/hppm holds hppmd.json (default config), cyclonedds-*.xml (profiles) and maps/
+# (the sample maps, preloaded below). The container profile discovers peers by unicast:
+# set HPPM_DDS_PEERS to the server's host name in client containers (compose does).
+ENV PATH=/opt/hppm/bin:${PATH} \
+    CYCLONEDDS_URI=file:///opt/hppm/share/hppm/cyclonedds-container.xml
+USER hppm:hppm
+WORKDIR /tmp
+STOPSIGNAL SIGTERM
+ENTRYPOINT ["hppmd"]
+CMD ["--config", "/opt/hppm/share/hppm/hppmd.json", "--maps", "/opt/hppm/share/hppm/maps"]
