@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdlib>
 #include <cmath>
 #include <fstream>
 #include <map>
@@ -378,6 +379,54 @@ TEST(Shortening, KeepsEndpointsValidityAndNeverGrows) {
   EXPECT_LE(polylineLength(s), polylineLength(*rm));
   EXPECT_LT(s.size(), rm->size());
   EXPECT_LE(polylineLength(s), 1.05 * f.optimum[0]);
+}
+
+// ------------------------------------------------------------------------------------
+// Seeded randomized property: on dense random maps every answer is a valid path or a
+// correct no_path (an independent fine lattice search must find nothing), never Failed.
+
+TEST(RobustProperty, RandomDenseMapsGiveValidPathsOrCorrectNoPath) {
+  const char* env = std::getenv("HPPM_PROPERTY_CASES");
+  const int cases = env != nullptr ? std::max(1, std::atoi(env)) : 40;
+  std::uint64_t state = 0x9e3779b97f4a7c15ull;
+  auto uniform = [&](double lo, double hi) {
+    state ^= state << 13;
+    state ^= state >> 7;
+    state ^= state << 17;
+    return lo + (hi - lo) * static_cast<double>(state >> 11) * 0x1.0p-53;
+  };
+  WorkerPool pool(2);
+  int ok = 0, no_path = 0;
+  for (int c = 0; c < cases; ++c) {
+    Map m;
+    m.bounds = {{0.0, 0.0}, {1.0, 1.0}};
+    const int n = static_cast<int>(uniform(20, 90));
+    for (int k = 0; k < n; ++k) {
+      m.circles.push_back({uniform(0.0, 1.0), uniform(0.0, 1.0), uniform(0.03, 0.13)});
+    }
+    auto pm = PreparedMap::build(m);
+    ASSERT_TRUE(pm.isOk());
+    const ConfigSpace& space = pm.value()->space();
+    Vec2 a, b;
+    do a = {uniform(0.0, 1.0), uniform(0.0, 1.0)}; while (!isFree(space, a));
+    do b = {uniform(0.0, 1.0), uniform(0.0, 1.0)}; while (!isFree(space, b));
+    const PlanResult r = plan(*pm.value(), {a, b, {}}, {}, pool);
+    if (r.status == StatusCode::Ok) {
+      ++ok;
+      EXPECT_TRUE(validatePath(space, r.path, a, b).isOk()) << "case " << c;
+    } else {
+      ASSERT_EQ(r.status, StatusCode::NoPath) << "case " << c << ": " << r.message;
+      ++no_path;
+      CircleIndex index(space, 0.0);
+      detail::FreeSpaceGrid g(space, 512, 0.0);
+      StatusCode sc;
+      EXPECT_FALSE(detail::roadmapPath(g, index, a, b, {}, sc).has_value())
+          << "case " << c << ": no_path claimed but a fine roadmap connects start and goal";
+    }
+  }
+  EXPECT_GT(ok, 0);
+  RecordProperty("ok", ok);
+  RecordProperty("no_path", no_path);
 }
 
 // ------------------------------------------------------------------------------------
