@@ -28,7 +28,7 @@ endfunction()
 # Server-driven tests (SERVICE).
 hppm_add_system_test(NAME test_system_server
   SOURCES test_server_status_codes.cpp test_server_load.cpp test_server_lifecycle.cpp
-          test_server_maps.cpp
+          test_server_maps.cpp test_server_robustness.cpp
   LIBS hppm::dds hppm::common)
 
 # Client-driven tests (CLIENT) live in their own list file.

@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "hppm/dds/entities.hpp"
+#include "server_process.hpp"  // forces the loopback profile
 
 namespace hppm::test {
 

@@ -53,6 +53,12 @@ struct ServerOptions {
   std::chrono::milliseconds ready_timeout{30000};
 };
 
+/// Every DDS participant of a test binary that includes this header stays on loopback, also
+/// when the binary is run by hand without ctest's environment: CYCLONEDDS_URI is forced to the
+/// loopback profile before main() runs.
+inline const bool kLoopbackProfileForced =
+    ::setenv("CYCLONEDDS_URI", "file://" HPPM_LOOPBACK_PROFILE, 1) == 0;
+
 /// Exit status values of stop()/wait() besides the child's own exit code.
 inline constexpr int kKilledBySignalBase = 1000;  ///< 1000 + signal number
 inline constexpr int kStillRunning = -1;          ///< did not exit within the timeout
