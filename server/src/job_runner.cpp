@@ -4,6 +4,8 @@
 #include <exception>
 #include <sstream>
 
+#include "hppm/common/path_validator.hpp"
+#include "hppm/common/planner.hpp"
 #include "hppm/server/rate_limiter.hpp"
 
 namespace hppm::server {
@@ -26,7 +28,7 @@ bool finite(common::Vec2 p) { return std::isfinite(p.x) && std::isfinite(p.y); }
 }  // namespace
 
 common::Status checkOutput(const PlanResult& result, const common::PlanRequest& request,
-                           std::uint32_t max_path_points) {
+                           std::uint32_t max_path_points, const common::PreparedMap* map) {
   if (!knownCode(result.status)) {
     return {StatusCode::Internal, "planner returned unknown status code " +
                                       std::to_string(static_cast<unsigned>(result.status))};
@@ -58,6 +60,13 @@ common::Status checkOutput(const PlanResult& result, const common::PlanRequest& 
     s << "length " << result.length << " differs from the path's length " << len;
     return {StatusCode::InvalidPath, s.str()};
   }
+  // Independent of the planner's own validation: the daemon sends no path it has not seen
+  // to be collision-free on the map the request named.
+  if (map) {
+    if (auto st = common::validatePath(*map, path, request.start, request.goal); !st) {
+      return {StatusCode::InvalidPath, st.message()};
+    }
+  }
   return Status::ok();
 }
 
@@ -75,7 +84,8 @@ common::PlanResult runJob(PlannerBackend& backend, const PlanJob& job,
   }
   try {
     if (failure.empty()) {
-      if (auto st = checkOutput(result, job.request, max_path_points); !st) {
+      if (auto st = checkOutput(result, job.request, max_path_points, job.map.get());
+          !st) {
         failure = "output check failed: " + st.message();
         const auto code = st.code();
         result = PlanResult{};

@@ -189,6 +189,25 @@ TEST(FaultBackend, InjectsEveryCodeAndDelegatesOtherIds) {
   EXPECT_EQ(delegated, 1);
 }
 
+TEST(CheckOutput, RejectsAPathThroughAnObstacleOfTheJobsMap) {
+  common::Map m;
+  m.name = "wall";
+  m.bounds = {{0, 0}, {1, 1}};
+  m.circles = {{0.5, 0.5, 0.2}};
+  auto prepared = common::PreparedMap::build(m);
+  ASSERT_TRUE(prepared) << prepared.status().toString();
+  PlanJob j = job("wall");
+  j.map = prepared.value();
+  const auto straight = okResult(j, {j.request.start, j.request.goal});  // through the circle
+  EXPECT_TRUE(checkOutput(straight, j.request, 10));  // without the map: looks fine
+  EXPECT_EQ(checkOutput(straight, j.request, 10, j.map.get()).code(), StatusCode::InvalidPath);
+  ScriptedBackend cheats([&](const PlanJob&, const common::StopCondition&) { return straight; });
+  common::InlineExecutor exec;
+  EXPECT_EQ(runJob(cheats, j, {}, exec, 10, nullptr).status, StatusCode::InvalidPath);
+  const auto around = okResult(j, {j.request.start, {0.1, 0.9}, j.request.goal});
+  EXPECT_TRUE(checkOutput(around, j.request, 10, j.map.get()));
+}
+
 TEST(CoreBackend, PlansOnAPreparedMap) {
   common::Map m;
   m.name = "one";
