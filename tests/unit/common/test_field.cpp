@@ -2,6 +2,7 @@
 // prohibited areas, walls, exact segment tests.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <vector>
@@ -184,6 +185,31 @@ TEST(Repulsion, OverlappingCirclesShareOneSign) {
   EXPECT_EQ(p[0] > 0.0, p[2] > 0.0);
   // The cluster's extent midpoint is above the line: same sign as a circle far above.
   EXPECT_EQ(p[0] > 0.0, detail::signedSide(a, b, {0.5, 0.9}) > 0.0);
+}
+
+TEST(Repulsion, LegWallsAreSplitWhereTheLineLeavesAndSignedBySide) {
+  const Bounds rect{{0.0, 0.0}, {1.0, 1.0}};
+  const Vec2 a{0.2, 0.3}, b{0.8, 0.6};
+  const auto walls = detail::legWalls(rect, a, b, {});
+  // The infinite line AB crosses the left and right sides' supporting lines (within the
+  // overlap) and the bottom and top ones beyond the corners: 4 splits -> 8 pieces, or fewer
+  // when a crossing lies outside a side's span.
+  EXPECT_GE(walls.size(), 6u);
+  EXPECT_LE(walls.size(), 8u);
+  ObstacleField f({}, {}, walls);
+  for (int i = 0; i <= 40; ++i) {
+    for (int j = 0; j <= 40; ++j) {
+      EXPECT_FALSE(f.evaluate(i / 40.0, j / 40.0).blocked()) << i << ", " << j;
+    }
+  }
+  // Each piece's face (the boundary point nearest its centre) is on the side of AB that
+  // matches its sign, as for the obstacles.
+  for (const SuperellipseWall& w : walls) {
+    const Vec2 face{std::clamp(w.centre.x, 0.0, 1.0), std::clamp(w.centre.y, 0.0, 1.0)};
+    if (std::abs(detail::signedSide(a, b, face)) < 0.05) continue;  // near the crossing
+    EXPECT_EQ(w.p > 0.0, detail::signedSide(a, b, face) > 0.0)
+        << w.centre.x << ", " << w.centre.y;
+  }
 }
 
 }  // namespace
