@@ -1,17 +1,21 @@
 // Robust strategy ("beyond the paper: complete and honest").
 //
 // 1. The straight segment A -> B, checked exactly: when free it is the optimum.
-// 2. Free-space grids at growing resolution (strategy_grid.hpp). At each level an exact
-//    lattice A* (roadmap); when it fails, the over-approximation flood fill: if start and goal
-//    lie in different over-approximated components they provably lie in different free
-//    components -> NoPath naming the circles of the separating chain. Neither -> refine.
-// 3. The roadmap path is shortened (shortcut + vertex relaxation, exact checks): the
-//    corridor. Its vertices are the auxiliary points; every leg between two of them is traced
-//    by HPPM on a local confined map, all legs in parallel. A leg whose curve fails (or fails
-//    the exact check) is replaced by its corridor segment, which is exactly free (reported in
-//    the submap statistics and failed_tracks).
-// 4. The assembled path is shortened again; the shorter of it and the corridor is returned
-//    after an exact check of every segment (plan() runs the independent validator last).
+// 2. Free-space grids (strategy_grid.hpp). The over-approximation flood fill on the coarse
+//    grids first: if start and goal lie in different over-approximated components they
+//    provably lie in different free components -> NoPath naming the circles of the
+//    separating chain. Then the exact lattice A* (roadmap) at the base resolution and its
+//    neighbours, in parallel; each roadmap is shortened (shortcut + vertex relaxation, exact
+//    checks) into a corridor and the shortest corridor picks the homotopy class. When no
+//    lattice connects the points: flood fill again, refine the resolution, up to
+//    kMaxRoadmapCells; still undecided -> Failed, saying so.
+// 3. Auxiliary points are roadmap vertices about one leg length apart (leg length from the
+//    obstacle density). Every leg is traced by HPPM on its local confined map, all legs in
+//    parallel; a failed leg is split at its middle roadmap vertex and retried; as a last
+//    resort its roadmap sub-polyline (exactly free lattice edges) is used, which the submap
+//    statistics and failed_tracks report.
+// 4. The assembled path is shortened; the shorter of it and the corridor is returned after an
+//    exact check of every segment (plan() runs the independent validator last).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
