@@ -326,8 +326,17 @@ TrackResult trackCurve(const ObstacleField& field, Vec2 start, Vec2 goal,
     int iterations = 0;
     bool landed = false;
     int attempt = 0;
+    int rotations = 0;  // predictor rotations tried this step
+    double turn_angle = 0.0;
     for (;; ++attempt) {
-      if (attempt > 0) {
+      turn_angle = 0.0;
+      if (attempt > 0 && last == Failure::PredictorBlocked &&
+          rotations < tuning::kPredictorRotations) {
+        // Predictor in a prohibited area: first try the same radius rotated by +-45 degrees
+        // in the x-y plane (the curve hugs the obstacle and the tangent points into it).
+        turn_angle = (rotations % 2 == 0 ? 1.0 : -1.0) * tuning::kPredictorRotationAngle;
+        ++rotations;
+      } else if (attempt > 0) {
         r *= tuning::kStepShrink;
         if (attempt > tuning::kMaxStepRetries || r < tuning::kMinStep) {
           std::string counts;
@@ -343,8 +352,13 @@ TrackResult trackCurve(const ObstacleField& field, Vec2 start, Vec2 goal,
                                             fmt(r / tuning::kStepShrink) + " [" + counts + "]");
         }
       }
-      // Predictor (eq. 12).
-      const V3 zp{cur.z[0] + r * t[0], cur.z[1] + r * t[1], cur.z[2] + r * t[2]};
+      // Predictor (eq. 12), optionally rotated in the x-y plane.
+      V3 dir = t;
+      if (turn_angle != 0.0) {
+        const double cs = std::cos(turn_angle), sn = std::sin(turn_angle);
+        dir = {cs * t[0] - sn * t[1], sn * t[0] + cs * t[1], t[2]};
+      }
+      const V3 zp{cur.z[0] + r * dir[0], cur.z[1] + r * dir[1], cur.z[2] + r * dir[2]};
       Failure f = tr.correct(cur.z, r, zp, next, iterations);
       if (options.fault != TrackOptions::Fault::None && res.steps >= options.fault_step) {
         switch (options.fault) {

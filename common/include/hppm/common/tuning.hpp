@@ -91,6 +91,11 @@ inline constexpr double kStepGrowth = 2.0;
 inline constexpr double kStepShrink = 0.5;
 /// Steps that needed more Newton iterations than this do not grow the radius.
 inline constexpr int kNewtonEasyIterations = 2;
+/// A predictor in a prohibited area is first retried rotated by +-kPredictorRotationAngle in
+/// the x-y plane (public code by the paper's group rotates +-45 degrees at most twice),
+/// then shrunk.
+inline constexpr int kPredictorRotations = 2;
+inline constexpr double kPredictorRotationAngle = 0.7853981633974483;  // 45 degrees
 /// Consecutive failed attempts of one step before the tracker gives up on it.
 inline constexpr int kMaxStepRetries = 48;
 /// Minimum cosine between the tangent and the accepted chord direction. Larger angles mean
