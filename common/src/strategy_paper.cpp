@@ -52,10 +52,11 @@ PlanResult planPaper(const PreparedMap& map, const PlanRequest& request,
     int depth = 0;
     bool done = false;
     Polyline curve;
+    bool global = false;  // last resort: the whole map instead of a local one
   };
   std::vector<Segment> segs;
   for (std::size_t k = 1; k < waypoints.size(); ++k) {
-    segs.push_back({waypoints[k - 1], waypoints[k], 0, false, {}});
+    segs.push_back({waypoints[k - 1], waypoints[k], 0, false, {}, false});
   }
   std::uint32_t task_id = 0;
   for (;;) {
@@ -65,14 +66,18 @@ PlanResult planPaper(const PreparedMap& map, const PlanRequest& request,
     }
     if (open.empty()) break;
     std::vector<LegTask> tasks;
+    std::vector<std::size_t> first_task(segs.size(), 0), task_count(segs.size(), 0);
     for (const std::size_t k : open) {
-      for (std::size_t v = 0; v < kVariants; ++v) {
+      first_task[k] = tasks.size();
+      const std::size_t variants = segs[k].global ? 1 : kVariants;
+      task_count[k] = variants;
+      for (std::size_t v = 0; v < variants; ++v) {
         LegTask t;
         t.a = segs[k].a;
         t.b = segs[k].b;
         const st::PaperVariant& var = st::kPaperVariants[v];
         const double margin = var.margin_factor * distance(t.a, t.b) + st::kPaperMarginAbs * L;
-        t.roi = legRegion(t.a, t.b, margin, space.bounds);
+        t.roi = segs[k].global ? space.bounds : legRegion(t.a, t.b, margin, space.bounds);
         t.repulsion_scale = var.repulsion_scale;
         t.max_steps = request.options.max_steps != 0 ? request.options.max_steps
                                                      : st::kPaperLegMaxSteps;
@@ -87,16 +92,15 @@ PlanResult planPaper(const PreparedMap& map, const PlanRequest& request,
     }
     const bool stopped = stop.check() != StatusCode::Ok;
     std::vector<Segment> next;
-    std::size_t oi = 0;
     for (std::size_t k = 0; k < segs.size(); ++k) {
       Segment& sg = segs[k];
       if (sg.done) {
         next.push_back(std::move(sg));
         continue;
       }
-      const std::size_t base_task = oi++ * kVariants;
+      const std::size_t base_task = first_task[k];
       std::ptrdiff_t best = -1;
-      for (std::size_t v = 0; v < kVariants; ++v) {
+      for (std::size_t v = 0; v < task_count[k]; ++v) {
         const std::size_t t = base_task + v;
         if (out[t].usable() &&
             (best < 0 || out[t].track.length < out[static_cast<std::size_t>(best)].track.length)) {
@@ -114,8 +118,15 @@ PlanResult planPaper(const PreparedMap& map, const PlanRequest& request,
         mid = auxPointsNewton(index, sg.a, sg.b, 1, 0.1);
       }
       if (!mid.empty()) {
-        next.push_back({sg.a, mid.front().p, sg.depth + 1, false, {}});
-        next.push_back({mid.front().p, sg.b, sg.depth + 1, false, {}});
+        next.push_back({sg.a, mid.front().p, sg.depth + 1, false, {}, false});
+        next.push_back({mid.front().p, sg.b, sg.depth + 1, false, {}, false});
+        continue;
+      }
+      if (!stopped && !sg.global) {
+        // Last resort: the segment on the whole map, confined by the map's bounds only
+        // (the scheme of the paper's reference [7]).
+        sg.global = true;
+        next.push_back(std::move(sg));
         continue;
       }
       // Report the rule's variant failure, keep all traces.
@@ -126,9 +137,10 @@ PlanResult planPaper(const PreparedMap& map, const PlanRequest& request,
                     ") -> (" + std::to_string(sg.b.x) + ", " + std::to_string(sg.b.y) +
                     ") failed in all " + std::to_string(kVariants) +
                     " variants (repulsion x region) after " + std::to_string(sg.depth) +
-                    " subdivisions; first: " + std::string(statusName(o.track.status)) +
+                    " subdivisions and on the whole map; last: " +
+                    std::string(statusName(o.track.status)) +
                     (o.track.reason.empty() ? std::string() : ": " + o.track.reason);
-      for (std::size_t v = 0; v < kVariants; ++v) {
+      for (std::size_t v = 0; v < task_count[k]; ++v) {
         const LegOutcome& f = out[base_task + v];
         res.failed_tracks.push_back({f.track.points, f.track.status, f.track.reason});
       }
