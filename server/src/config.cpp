@@ -4,9 +4,8 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
-#include <sstream>
-
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 namespace hppm::server {
 namespace {
@@ -24,8 +23,7 @@ struct ConfigError {
   throw ConfigError{path + ": " + what + " (got " + got.dump() + ")"};
 }
 
-std::uint32_t readUint(const json& v, const std::string& path, std::uint32_t lo,
-                       std::uint32_t hi) {
+std::uint32_t readUint(const json& v, const std::string& path, std::uint32_t lo, std::uint32_t hi) {
   const std::string want =
       "must be an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
   if (!v.is_number_integer()) fail(path, want, v);
@@ -61,7 +59,7 @@ bool readBool(const json& v, const std::string& path) {
 }
 
 const std::vector<std::string>& logLevels() {
-  static const std::vector<std::string> levels = {"trace", "debug", "info",    "warn",
+  static const std::vector<std::string> levels = {"trace", "debug",    "info", "warn",
                                                   "error", "critical", "off"};
   return levels;
 }
@@ -112,15 +110,17 @@ void parsePlanner(const json& j, common::PlannerOptions& o) {
   }
 }
 
-Status invalid(std::string text) { return {StatusCode::InvalidRequest, std::move(text)}; }
+Status invalid(std::string text) {
+  return {StatusCode::InvalidRequest, std::move(text)};
+}
 
 }  // namespace
 
 common::Status validateConfig(const ServerConfig& c) {
   // Re-validates values that may come from flags; the JSON reader checks the same ranges.
   if (c.domain_id > 232) {
-    return invalid("domain_id: must be an integer in [0, 232] (got " +
-                   std::to_string(c.domain_id) + ")");
+    return invalid("domain_id: must be an integer in [0, 232] (got " + std::to_string(c.domain_id) +
+                   ")");
   }
   if (c.workers < 1 || c.workers > 256) {
     return invalid("workers: must be an integer in [1, 256] (got " + std::to_string(c.workers) +
@@ -133,13 +133,15 @@ common::Status validateConfig(const ServerConfig& c) {
   bool level_ok = false;
   for (const auto& l : logLevels()) level_ok = level_ok || l == c.log_level;
   if (!level_ok) {
-    return invalid("log_level: must be one of trace, debug, info, warn, error, critical, off "
-                   "(got \"" + c.log_level + "\")");
+    return invalid(
+        "log_level: must be one of trace, debug, info, warn, error, critical, off "
+        "(got \"" +
+        c.log_level + "\")");
   }
   if (!(c.planner.deadline_ms > 0.0) || c.planner.deadline_ms > c.limits.max_deadline_ms) {
     std::ostringstream s;
-    s << "planner.deadline_ms: must be in (0, limits.max_deadline_ms = "
-      << c.limits.max_deadline_ms << "] (got " << c.planner.deadline_ms << ")";
+    s << "planner.deadline_ms: must be in (0, limits.max_deadline_ms = " << c.limits.max_deadline_ms
+      << "] (got " << c.planner.deadline_ms << ")";
     return invalid(s.str());
   }
   if (c.server_id.size() > 128) {

@@ -1,5 +1,7 @@
 #include <pthread.h>
 #include <signal.h>
+#include <spdlog/sinks/stdout_sinks.h>
+#include <spdlog/spdlog.h>
 
 #include <atomic>
 #include <csignal>
@@ -8,9 +10,6 @@
 #include <filesystem>
 #include <iostream>
 #include <thread>
-
-#include <spdlog/sinks/stdout_sinks.h>
-#include <spdlog/spdlog.h>
 
 #include "hppm/server/config.hpp"
 #include "hppm/server/server.hpp"
@@ -81,8 +80,7 @@ int daemonMain(int argc, char** argv) {
     }
     const char* uri = std::getenv("CYCLONEDDS_URI");
     logger->info("hppmd {} starting: config '{}', domain {}, CYCLONEDDS_URI '{}'", HPPM_VERSION,
-                 cli.value().config_path.empty() ? "(built-in defaults)"
-                                                 : cli.value().config_path,
+                 cli.value().config_path.empty() ? "(built-in defaults)" : cli.value().config_path,
                  config.domain_id, uri ? uri : "");
 
     auto server = Server::create(config, logger);

@@ -23,7 +23,9 @@ bool knownCode(StatusCode code) {
   return false;
 }
 
-bool finite(common::Vec2 p) { return std::isfinite(p.x) && std::isfinite(p.y); }
+bool finite(common::Vec2 p) {
+  return std::isfinite(p.x) && std::isfinite(p.y);
+}
 
 }  // namespace
 
@@ -40,9 +42,9 @@ common::Status checkOutput(const PlanResult& result, const common::PlanRequest& 
             "ok result with " + std::to_string(path.size()) + " path points (need >= 2)"};
   }
   if (path.size() > max_path_points) {
-    return {StatusCode::RequestTooLarge,
-            "path has " + std::to_string(path.size()) +
-                " points; limits.max_path_points is " + std::to_string(max_path_points)};
+    return {StatusCode::RequestTooLarge, "path has " + std::to_string(path.size()) +
+                                             " points; limits.max_path_points is " +
+                                             std::to_string(max_path_points)};
   }
   for (std::size_t i = 0; i < path.size(); ++i) {
     if (!finite(path[i])) {
@@ -53,8 +55,7 @@ common::Status checkOutput(const PlanResult& result, const common::PlanRequest& 
     return {StatusCode::InvalidPath, "path does not run exactly from start to goal"};
   }
   const double len = common::polylineLength(path);
-  if (!std::isfinite(result.length) ||
-      std::abs(result.length - len) > 1e-9 * std::max(1.0, len)) {
+  if (!std::isfinite(result.length) || std::abs(result.length - len) > 1e-9 * std::max(1.0, len)) {
     std::ostringstream s;
     s.precision(17);
     s << "length " << result.length << " differs from the path's length " << len;
@@ -84,8 +85,7 @@ common::PlanResult runJob(PlannerBackend& backend, const PlanJob& job,
   }
   try {
     if (failure.empty()) {
-      if (auto st = checkOutput(result, job.request, max_path_points, job.map.get());
-          !st) {
+      if (auto st = checkOutput(result, job.request, max_path_points, job.map.get()); !st) {
         failure = "output check failed: " + st.message();
         const auto code = st.code();
         result = PlanResult{};

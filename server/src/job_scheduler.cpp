@@ -6,8 +6,8 @@
 namespace hppm::server {
 
 JobScheduler::JobScheduler(Post post, common::TaskExecutor& executor, std::size_t capacity,
-                           PlannerBackend& backend, std::uint32_t max_path_points,
-                           ReplySink sink, RateLimitedLog* errors)
+                           PlannerBackend& backend, std::uint32_t max_path_points, ReplySink sink,
+                           RateLimitedLog* errors)
     : post_(std::move(post)),
       executor_(executor),
       backend_(backend),
@@ -48,8 +48,7 @@ void JobScheduler::runOne() noexcept {
   auto job = queue_.tryPop();
   if (!job) return;  // cannot happen: one task is posted per accepted job
   const common::StopCondition stop(job->deadline, cancel_);
-  common::PlanResult result =
-      runJob(backend_, *job, stop, executor_, max_path_points_, errors_);
+  common::PlanResult result = runJob(backend_, *job, stop, executor_, max_path_points_, errors_);
   try {
     sink_(*job, std::move(result));
   } catch (const std::exception& e) {
@@ -67,7 +66,9 @@ void JobScheduler::stopAccepting() {
   accepting_ = false;
 }
 
-void JobScheduler::cancelAll() { cancel_.cancel(); }
+void JobScheduler::cancelAll() {
+  cancel_.cancel();
+}
 
 bool JobScheduler::waitIdle(Clock::time_point until) {
   std::unique_lock lock(mutex_);

@@ -10,8 +10,7 @@ namespace hppm::server {
 using common::Status;
 using common::StatusCode;
 
-MapRegistry::MapRegistry(std::size_t versions_kept, std::size_t max_maps,
-                         std::uint32_t max_circles)
+MapRegistry::MapRegistry(std::size_t versions_kept, std::size_t max_maps, std::uint32_t max_circles)
     : versions_kept_(std::max<std::size_t>(1, versions_kept)),
       max_maps_(std::max<std::size_t>(1, max_maps)),
       max_circles_(max_circles) {}
@@ -23,9 +22,9 @@ common::Result<MapVersion> MapRegistry::add(common::Map map, std::uint32_t versi
                   "name: at most 128 bytes (got " + std::to_string(map.name.size()) + ")"};
   }
   if (map.circles.size() > max_circles_) {
-    return Status{StatusCode::RequestTooLarge,
-                  "circles: at most " + std::to_string(max_circles_) + " allowed (got " +
-                      std::to_string(map.circles.size()) + ")"};
+    return Status{StatusCode::RequestTooLarge, "circles: at most " + std::to_string(max_circles_) +
+                                                   " allowed (got " +
+                                                   std::to_string(map.circles.size()) + ")"};
   }
   std::string id = map.name;
   auto prepared = common::PreparedMap::build(std::move(map));
@@ -49,9 +48,9 @@ common::Result<MapVersion> MapRegistry::add(common::Map map, std::uint32_t versi
     version = newest + 1;
   } else if (version <= newest) {
     if (versions.empty()) maps_.erase(it);
-    return Status{StatusCode::MapVersionMismatch,
-                  "version: must be newer than the held version " + std::to_string(newest) +
-                      " (got " + std::to_string(version) + "; 0 = next)"};
+    return Status{StatusCode::MapVersionMismatch, "version: must be newer than the held version " +
+                                                      std::to_string(newest) + " (got " +
+                                                      std::to_string(version) + "; 0 = next)"};
   }
   versions.emplace(version, prepared.value());
   while (versions.size() > versions_kept_) versions.erase(versions.begin());
@@ -76,9 +75,9 @@ common::Result<MapVersion> MapRegistry::find(const std::string& id, std::uint32_
       (void)ptr;
       held += (held.empty() ? "" : ", ") + std::to_string(num);
     }
-    return Status{StatusCode::MapVersionMismatch, "map \"" + id + "\" version " +
-                                                      std::to_string(version) +
-                                                      " not held (held: " + held + ")"};
+    return Status{
+        StatusCode::MapVersionMismatch,
+        "map \"" + id + "\" version " + std::to_string(version) + " not held (held: " + held + ")"};
   }
   return MapVersion{id, v->first, v->second};
 }

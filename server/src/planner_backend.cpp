@@ -15,7 +15,9 @@ namespace hppm::server {
 using common::PlanResult;
 using common::StatusCode;
 
-bool PlannerBackend::servesWithoutMap(std::string_view) const noexcept { return false; }
+bool PlannerBackend::servesWithoutMap(std::string_view) const noexcept {
+  return false;
+}
 
 PlanResult CorePlannerBackend::plan(const PlanJob& job, const common::StopCondition& stop,
                                     common::TaskExecutor& executor) {

@@ -1,8 +1,8 @@
 #include "hppm/server/rate_limiter.hpp"
 
-#include <algorithm>
-
 #include <spdlog/spdlog.h>
+
+#include <algorithm>
 
 namespace hppm::server {
 

@@ -13,7 +13,9 @@ std::string clientIdHex(const ClientId& id) {
   return out;
 }
 
-std::string RequestId::toString() const { return clientIdHex(client) + ":" + std::to_string(seq); }
+std::string RequestId::toString() const {
+  return clientIdHex(client) + ":" + std::to_string(seq);
+}
 
 std::size_t ClientIdHash::operator()(const ClientId& id) const noexcept {
   // FNV-1a over the bytes: ids are GUIDs, already well mixed; this only has to be cheap.

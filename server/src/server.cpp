@@ -1,5 +1,6 @@
 #include "hppm/server/server.hpp"
 
+#include <spdlog/spdlog.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -8,8 +9,6 @@
 #include <cstdio>
 #include <mutex>
 #include <string>
-
-#include <spdlog/spdlog.h>
 
 #include "hppm/common/planner.hpp"
 #include "hppm/common/worker_pool.hpp"
@@ -96,8 +95,7 @@ struct Server::Impl {
   std::unique_ptr<JobScheduler> scheduler;
 
   std::atomic<int> stop_requests{0};
-  std::atomic<std::uint64_t> served{0}, failed{0}, rejected{0}, dropped{0}, duplicates{0},
-      busy{0};
+  std::atomic<std::uint64_t> served{0}, failed{0}, rejected{0}, dropped{0}, duplicates{0}, busy{0};
   std::atomic<bool> shutting_down{false};
 
   Impl(const ServerConfig& c, std::shared_ptr<spdlog::logger> l, dds::Participant p,
@@ -163,10 +161,11 @@ struct Server::Impl {
     latency.add(total_ms);
     if (result.status == StatusCode::Ok) {
       ++served;
-      log->info("req {} map '{}' v{}: ok, {} points, length {:.6g}, {} steps, {:.2f} ms "
-                "planning, {:.2f} ms total",
-                job.id.toString(), job.map_id, job.map_version, result.path.size(),
-                result.length, result.steps, result.time_ms, total_ms);
+      log->info(
+          "req {} map '{}' v{}: ok, {} points, length {:.6g}, {} steps, {:.2f} ms "
+          "planning, {:.2f} ms total",
+          job.id.toString(), job.map_id, job.map_version, result.path.size(), result.length,
+          result.steps, result.time_ms, total_ms);
     } else {
       ++failed;
       log->info("req {} map '{}' v{}: {} ({}), {:.2f} ms total", job.id.toString(), job.map_id,
@@ -183,14 +182,12 @@ struct Server::Impl {
       const RequestId id{in.msg.client_id, in.msg.seq};
       if (!plan_dedupe.firstTime(id)) {
         ++duplicates;
-        log->debug("req {}: duplicate ignored (already answered or in progress)",
-                   id.toString());
+        log->debug("req {}: duplicate ignored (already answered or in progress)", id.toString());
         continue;
       }
       if (!in.status) {
         ++dropped;
-        errors.warn("req " + id.toString() + ": malformed sample dropped: " +
-                    in.status.toString());
+        errors.warn("req " + id.toString() + ": malformed sample dropped: " + in.status.toString());
         reject(in.msg, in.status, received);
         continue;
       }
@@ -243,8 +240,8 @@ struct Server::Impl {
         break;
       case JobScheduler::Admission::Busy:
         reject(req,
-               {StatusCode::Busy, "request queue full (" +
-                                      std::to_string(scheduler->capacity()) + " waiting)"},
+               {StatusCode::Busy,
+                "request queue full (" + std::to_string(scheduler->capacity()) + " waiting)"},
                received);
         break;
       case JobScheduler::Admission::ShuttingDown:
@@ -275,9 +272,10 @@ struct Server::Impl {
         auto added = registry.add(std::move(in.msg.map), in.msg.version);
         if (added) {
           ack.version = added.value().version;
-          log->info("upload {} map '{}': stored as version {} ({} circles, prepared in "
-                    "{:.1f} ms)",
-                    id.toString(), ack.map_id, ack.version, circles, msSince(t0));
+          log->info(
+              "upload {} map '{}': stored as version {} ({} circles, prepared in "
+              "{:.1f} ms)",
+              id.toString(), ack.map_id, ack.version, circles, msSince(t0));
           publishEntry(added.value());
         } else {
           ack.status = added.status();
@@ -357,11 +355,11 @@ common::Result<std::unique_ptr<Server>> Server::create(const ServerConfig& confi
     if (auto st = ws.value().attach(entity, token); !st) return st;
   }
 
-  auto impl = std::make_unique<Impl>(
-      config, std::move(logger), std::move(participant).value(), std::move(requests).value(),
-      std::move(uploads).value(), std::move(replies).value(), std::move(acks).value(),
-      std::move(entries).value(), std::move(status).value(), std::move(guard).value(),
-      std::move(ws).value());
+  auto impl = std::make_unique<Impl>(config, std::move(logger), std::move(participant).value(),
+                                     std::move(requests).value(), std::move(uploads).value(),
+                                     std::move(replies).value(), std::move(acks).value(),
+                                     std::move(entries).value(), std::move(status).value(),
+                                     std::move(guard).value(), std::move(ws).value());
   Impl& s = *impl;
 
   std::unique_ptr<PlannerBackend> backend = std::make_unique<CorePlannerBackend>();
@@ -454,8 +452,8 @@ common::Status Server::run() {
   // Answer what arrived meanwhile (shutting_down), then the final status.
   s.takeRequests();
   s.publishStatus();
-  s.log->info("shutdown complete: served {}, failed {}, rejected {}, dropped {}",
-              s.served.load(), s.failed.load(), s.rejected.load(), s.dropped.load());
+  s.log->info("shutdown complete: served {}, failed {}, rejected {}, dropped {}", s.served.load(),
+              s.failed.load(), s.rejected.load(), s.dropped.load());
   return Status::ok();
 }
 
@@ -466,7 +464,7 @@ void Server::requestStop() noexcept {
 
 ServerCounters Server::counters() const {
   const Impl& s = *impl_;
-  return {s.served.load(), s.failed.load(), s.rejected.load(),
+  return {s.served.load(),  s.failed.load(),     s.rejected.load(),
           s.dropped.load(), s.duplicates.load(), s.busy.load()};
 }
 

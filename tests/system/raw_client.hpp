@@ -16,7 +16,7 @@
 namespace hppm::test {
 
 class RawClient {
-public:
+ public:
   using Clock = std::chrono::steady_clock;
 
   /// Creates the entities on `domain`; waits until the request writer and the reply reader
@@ -104,7 +104,7 @@ public:
   std::size_t duplicates() const { return duplicates_; }
   std::size_t malformed() const { return malformed_; }
 
-private:
+ private:
   bool ok_ = false;
   std::string error_;
   std::unique_ptr<dds::Participant> participant_;

@@ -65,7 +65,7 @@ inline constexpr int kStillRunning = -1;          ///< did not exit within the t
 
 /// One hppmd child process. Not copyable.
 class ServerProcess {
-public:
+ public:
   explicit ServerProcess(ServerOptions options) : options_(std::move(options)) {}
   ServerProcess(const ServerProcess&) = delete;
   ServerProcess& operator=(const ServerProcess&) = delete;
@@ -81,9 +81,8 @@ public:
   /// spawn failed, the child exited, or it was not ready within ready_timeout.
   bool start() {
     static std::atomic<int> counter{0};
-    log_path_ = std::string(HPPM_SYSTEST_LOG_DIR) + "/hppmd-" +
-                std::to_string(options_.domain) + "-" + std::to_string(::getpid()) + "-" +
-                std::to_string(counter++) + ".log";
+    log_path_ = std::string(HPPM_SYSTEST_LOG_DIR) + "/hppmd-" + std::to_string(options_.domain) +
+                "-" + std::to_string(::getpid()) + "-" + std::to_string(counter++) + ".log";
     std::vector<std::string> argv_s = {HPPMD_PATH, "--domain", std::to_string(options_.domain)};
     if (!options_.config.empty()) argv_s.insert(argv_s.end(), {"--config", options_.config});
     if (!options_.maps.empty()) argv_s.insert(argv_s.end(), {"--maps", options_.maps});
@@ -103,8 +102,7 @@ public:
 
     posix_spawn_file_actions_t fa;
     posix_spawn_file_actions_init(&fa);
-    posix_spawn_file_actions_addopen(&fa, 1, log_path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC,
-                                     0644);
+    posix_spawn_file_actions_addopen(&fa, 1, log_path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     posix_spawn_file_actions_adddup2(&fa, 1, 2);
     posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
     // The child must not inherit a blocked-signal mask that would ignore SIGTERM.
@@ -177,7 +175,7 @@ public:
   pid_t pid() const { return pid_; }
   std::uint32_t domain() const { return options_.domain; }
 
-private:
+ private:
   /// Collects the child's status if it exited. @return whether it has exited.
   bool reap(bool block) {
     if (pid_ <= 0) return true;

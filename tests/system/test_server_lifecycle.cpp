@@ -30,8 +30,7 @@ struct BadConfigCase {
 
 TEST(ServerLifecycle, BadConfigExitsNonZeroNamingTheJsonPath) {
   const BadConfigCase cases[] = {
-      {"bad-workers.json", R"({"workers": 0})",
-       "workers: must be an integer in [1, 256] (got 0)"},
+      {"bad-workers.json", R"({"workers": 0})", "workers: must be an integer in [1, 256] (got 0)"},
       {"bad-limits.json", R"({"limits": {"max_circles": -3}})",
        "limits.max_circles: must be an integer in [1, 200000] (got -3)"},
       {"bad-planner.json", R"({"planner": {"deadline_ms": "soon"}})", "planner.deadline_ms:"},
@@ -45,7 +44,8 @@ TEST(ServerLifecycle, BadConfigExitsNonZeroNamingTheJsonPath) {
     EXPECT_FALSE(server.start()) << c.file;
     EXPECT_EQ(server.wait(10s), 2) << c.file << "\n" << server.log();
     EXPECT_NE(server.log().find(c.expected), std::string::npos)
-        << c.file << ": expected \"" << c.expected << "\" in:\n" << server.log();
+        << c.file << ": expected \"" << c.expected << "\" in:\n"
+        << server.log();
   }
   // Flags are validated the same way, and a missing config file is named.
   ServerProcess bad_flag({.domain = domain, .args = {"--workers", "0"}, .maps = ""});
@@ -90,9 +90,10 @@ TEST(ServerLifecycle, ShutdownRepliesToEveryAcceptedRequest) {
   // One worker, grace 300 ms: the running job outlives the grace and is cancelled; the
   // queued ones are cancelled before they plan; every one of them gets its reply.
   const auto config = writeConfig("shutdown.json", R"({"shutdown_grace_ms": 300})");
-  ServerProcess server(
-      {.domain = 122, .args = {"--fault-injection", "--workers", "1"}, .config = config,
-       .maps = ""});
+  ServerProcess server({.domain = 122,
+                        .args = {"--fault-injection", "--workers", "1"},
+                        .config = config,
+                        .maps = ""});
   ASSERT_TRUE(server.start()) << server.error();
   RawClient client(122);
   ASSERT_TRUE(client.ok()) << client.error();

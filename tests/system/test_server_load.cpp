@@ -51,7 +51,8 @@ TEST(ServerLoad, FloodAgainstTinyQueueYieldsBusyAndLosesNoAcceptedRequest) {
   EXPECT_EQ(client.duplicates(), 0u);
   EXPECT_EQ(server.stop(), 0) << server.log();
   // The server's own count of busy replies matches what the client saw.
-  EXPECT_NE(server.log().find("rejected " + std::to_string(busy) + ", dropped 0"), std::string::npos)
+  EXPECT_NE(server.log().find("rejected " + std::to_string(busy) + ", dropped 0"),
+            std::string::npos)
       << server.log().substr(server.log().size() > 2000 ? server.log().size() - 2000 : 0);
 }
 

@@ -19,7 +19,7 @@ using namespace std::chrono_literals;
 
 /// Uploads maps and waits for the acks.
 class Uploader {
-public:
+ public:
   explicit Uploader(std::uint32_t domain)
       : participant_(dds::Participant::create(domain).value()),
         writer_(dds::Writer<dds::MapUploadMsg>::create(participant_).value()),
@@ -49,7 +49,7 @@ public:
     return std::nullopt;
   }
 
-private:
+ private:
   static dds::ReaderOptions options(const dds::ClientId& id) {
     dds::ReaderOptions o;
     o.only_client = id;

@@ -47,11 +47,11 @@ TEST(ServerRobustness, RandomRequestsEachGetExactlyOneReply) {
   auto pick = [&](int n) { return static_cast<int>(rng() % static_cast<unsigned>(n)); };
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const double inf = std::numeric_limits<double>::infinity();
-  const std::vector<std::string> good_ids = {"paper-200-s1", "narrow-s1", "enclosed-s1",
-                                             "fault-0", "fault-sleep-5"};
-  const std::vector<std::string> bad_ids = {"unknown", "", std::string(100, 'x'),
-                                            "fault-204", "fault-throw", "fault-bad-path",
-                                            "fault-nonsense"};
+  const std::vector<std::string> good_ids = {"paper-200-s1", "narrow-s1", "enclosed-s1", "fault-0",
+                                             "fault-sleep-5"};
+  const std::vector<std::string> bad_ids = {
+      "unknown",       "", std::string(100, 'x'), "fault-204", "fault-throw", "fault-bad-path",
+      "fault-nonsense"};
   const double bad_numbers[] = {nan, inf, -inf, 1e300, -1.0, 7.0};
   const int n = cases();
   std::vector<std::uint64_t> seqs;
@@ -65,17 +65,38 @@ TEST(ServerRobustness, RandomRequestsEachGetExactlyOneReply) {
     std::uint32_t version = 0;
     const double bad = bad_numbers[pick(6)];
     switch (pick(16)) {
-      case 0: id = bad_ids[pick(static_cast<int>(bad_ids.size()))]; break;
-      case 1: start.x = bad; break;
-      case 2: goal.y = bad; break;
-      case 3: o.strategy = static_cast<common::Strategy>(3 + pick(250)); break;
-      case 4: o.deadline_ms = pick(2) ? bad : 1e9; break;
-      case 5: o.max_steps = static_cast<std::uint32_t>(rng()); break;
-      case 6: o.obstacle_repulsion = bad; break;
-      case 7: o.wall_repulsion = bad; break;
-      case 8: o.initial_step = bad; break;
-      case 9: version = 1 + static_cast<std::uint32_t>(pick(3)); break;
-      default: break;  // valid (start/goal may still be inside an obstacle)
+      case 0:
+        id = bad_ids[pick(static_cast<int>(bad_ids.size()))];
+        break;
+      case 1:
+        start.x = bad;
+        break;
+      case 2:
+        goal.y = bad;
+        break;
+      case 3:
+        o.strategy = static_cast<common::Strategy>(3 + pick(250));
+        break;
+      case 4:
+        o.deadline_ms = pick(2) ? bad : 1e9;
+        break;
+      case 5:
+        o.max_steps = static_cast<std::uint32_t>(rng());
+        break;
+      case 6:
+        o.obstacle_repulsion = bad;
+        break;
+      case 7:
+        o.wall_repulsion = bad;
+        break;
+      case 8:
+        o.initial_step = bad;
+        break;
+      case 9:
+        version = 1 + static_cast<std::uint32_t>(pick(3));
+        break;
+      default:
+        break;  // valid (start/goal may still be inside an obstacle)
     }
     const auto seq = client.send(id, start, goal, o, 0, version);
     ASSERT_NE(seq, 0u);

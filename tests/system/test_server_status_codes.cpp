@@ -24,7 +24,9 @@ std::string writeConfig(const std::string& name, const std::string& json) {
   return path;
 }
 
-StatusCode statusOf(const dds::PlanReplyMsg& r) { return r.result.status; }
+StatusCode statusOf(const dds::PlanReplyMsg& r) {
+  return r.result.status;
+}
 
 TEST(ServerStatusCodes, UnknownMapAndVersionMismatch) {
   ServerProcess server({.domain = 100});
@@ -65,8 +67,7 @@ TEST(ServerStatusCodes, InvalidRequestsGetTheirPreciseStatus) {
   EXPECT_NE(r.at(s_nan).result.message.find("start.x"), std::string::npos);
   EXPECT_EQ(statusOf(r.at(s_start)), StatusCode::StartNotFree) << r.at(s_start).result.message;
   EXPECT_EQ(statusOf(r.at(s_goal)), StatusCode::GoalNotFree) << r.at(s_goal).result.message;
-  EXPECT_EQ(statusOf(r.at(s_option)), StatusCode::InvalidOption)
-      << r.at(s_option).result.message;
+  EXPECT_EQ(statusOf(r.at(s_option)), StatusCode::InvalidOption) << r.at(s_option).result.message;
   EXPECT_NE(r.at(s_option).result.message.find("initial_step"), std::string::npos);
   EXPECT_EQ(statusOf(r.at(s_empty)), StatusCode::InvalidRequest) << r.at(s_empty).result.message;
   EXPECT_EQ(server.stop(), 0) << server.log();

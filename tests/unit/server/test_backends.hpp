@@ -10,7 +10,7 @@ namespace hppm::server::testing {
 
 /// Calls a function.
 class ScriptedBackend final : public PlannerBackend {
-public:
+ public:
   using Fn = std::function<common::PlanResult(const PlanJob&, const common::StopCondition&)>;
   explicit ScriptedBackend(Fn fn) : fn_(std::move(fn)) {}
   std::string_view name() const noexcept override { return "scripted"; }
@@ -19,14 +19,14 @@ public:
     return fn_(job, stop);
   }
 
-private:
+ private:
   Fn fn_;
 };
 
 /// Blocks every plan() until open() or until the stop condition trips; then answers Ok with
 /// the straight segment (or the stop code).
 class GateBackend final : public PlannerBackend {
-public:
+ public:
   std::string_view name() const noexcept override { return "gate"; }
   common::PlanResult plan(const PlanJob& job, const common::StopCondition& stop,
                           common::TaskExecutor&) override {
@@ -60,7 +60,7 @@ public:
     return started_;
   }
 
-private:
+ private:
   std::mutex mutex_;
   std::condition_variable cv_;
   bool open_ = false;

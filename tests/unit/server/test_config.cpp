@@ -73,12 +73,9 @@ TEST(Config, ReadsEveryField) {
 
 TEST(Config, ErrorsNameTheJsonPath) {
   EXPECT_EQ(errorOf(R"({"workers": 0})"), "workers: must be an integer in [1, 256] (got 0)");
-  EXPECT_EQ(errorOf(R"({"workers": 2.5})"),
-            "workers: must be an integer in [1, 256] (got 2.5)");
-  EXPECT_EQ(errorOf(R"({"workers": "2"})"),
-            "workers: must be an integer in [1, 256] (got \"2\")");
-  EXPECT_EQ(errorOf(R"({"domain_id": -1})"),
-            "domain_id: must be an integer in [0, 232] (got -1)");
+  EXPECT_EQ(errorOf(R"({"workers": 2.5})"), "workers: must be an integer in [1, 256] (got 2.5)");
+  EXPECT_EQ(errorOf(R"({"workers": "2"})"), "workers: must be an integer in [1, 256] (got \"2\")");
+  EXPECT_EQ(errorOf(R"({"domain_id": -1})"), "domain_id: must be an integer in [0, 232] (got -1)");
   EXPECT_EQ(errorOf(R"({"limits": {"max_circles": 0}})"),
             "limits.max_circles: must be an integer in [1, 200000] (got 0)");
   EXPECT_EQ(errorOf(R"({"limits": {"max_string_length": 129}})"),
@@ -102,7 +99,8 @@ TEST(Config, ErrorsNameTheJsonPath) {
 
 TEST(Config, CrossFieldRule) {
   // The default deadline may not exceed the cap every request deadline is held to.
-  const auto msg = errorOf(R"({"limits": {"max_deadline_ms": 100}, "planner": {"deadline_ms": 200}})");
+  const auto msg =
+      errorOf(R"({"limits": {"max_deadline_ms": 100}, "planner": {"deadline_ms": 200}})");
   EXPECT_EQ(msg.rfind("planner.deadline_ms: must be in (0, limits.max_deadline_ms = 100]", 0), 0u)
       << msg;
 }
@@ -128,9 +126,9 @@ TEST(Config, RelativePathsResolveAgainstTheConfigFile) {
 }
 
 TEST(Config, CommandLineOverridesTheFile) {
-  auto cli = parseCommandLine({"--config", "x.json", "--domain", "9", "--workers", "4",
-                               "--queue-capacity", "3", "--log-level", "warn",
-                               "--fault-injection", "--server-id", "abc"});
+  auto cli =
+      parseCommandLine({"--config", "x.json", "--domain", "9", "--workers", "4", "--queue-capacity",
+                        "3", "--log-level", "warn", "--fault-injection", "--server-id", "abc"});
   ASSERT_TRUE(cli) << cli.status().toString();
   EXPECT_EQ(cli.value().config_path, "x.json");
   ServerConfig c;
@@ -161,8 +159,7 @@ TEST(Config, CommandLineErrorsNameTheFlag) {
   EXPECT_EQ(st.message(), "--maps: not a readable directory (got \"/nonexistent/maps\")");
   auto lvl = parseCommandLine({"--log-level", "loud"});
   ASSERT_TRUE(lvl);
-  EXPECT_EQ(applyCommandLine(lvl.value(), c).message().rfind("--log-level: must be one of", 0),
-            0u);
+  EXPECT_EQ(applyCommandLine(lvl.value(), c).message().rfind("--log-level: must be one of", 0), 0u);
 }
 
 }  // namespace

@@ -1,5 +1,4 @@
 #include <gtest/gtest.h>
-
 #include <spdlog/sinks/ostream_sink.h>
 #include <spdlog/spdlog.h>
 
@@ -41,7 +40,8 @@ PlanResult okResult(const PlanJob& j, common::Polyline path) {
 
 TEST(CheckOutput, AcceptsAValidOkResultAndAnyKnownFailure) {
   const auto j = job();
-  EXPECT_TRUE(checkOutput(okResult(j, {j.request.start, {0.5, 0.5}, j.request.goal}), j.request, 10));
+  EXPECT_TRUE(
+      checkOutput(okResult(j, {j.request.start, {0.5, 0.5}, j.request.goal}), j.request, 10));
   PlanResult failed;
   failed.status = StatusCode::NoPath;
   EXPECT_TRUE(checkOutput(failed, j.request, 10));
@@ -146,8 +146,8 @@ TEST(FaultBackend, ParsesEveryStatusByNumberAndName) {
 
 TEST(FaultBackend, InjectsEveryCodeAndDelegatesOtherIds) {
   int delegated = 0;
-  FaultInjectingBackend fb(std::make_unique<ScriptedBackend>(
-      [&](const PlanJob&, const common::StopCondition&) {
+  FaultInjectingBackend fb(
+      std::make_unique<ScriptedBackend>([&](const PlanJob&, const common::StopCondition&) {
         ++delegated;
         PlanResult r;
         r.status = StatusCode::NoPath;

@@ -101,7 +101,8 @@ TEST(JobScheduler, ManyJobsOnManyWorkersEachAnsweredOnce) {
   Fixture f(2, 1000);
   f.gate.open();
   constexpr std::uint64_t kJobs = 500;
-  for (std::uint64_t s = 1; s <= kJobs; ++s) ASSERT_EQ(f.scheduler.submit(job(s)), Admission::Accepted);
+  for (std::uint64_t s = 1; s <= kJobs; ++s)
+    ASSERT_EQ(f.scheduler.submit(job(s)), Admission::Accepted);
   ASSERT_TRUE(f.scheduler.waitIdle(PlanJob::Clock::now() + std::chrono::seconds(60)));
   std::lock_guard lock(f.replies.mutex);
   ASSERT_EQ(f.replies.by_seq.size(), kJobs);

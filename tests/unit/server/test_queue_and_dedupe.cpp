@@ -77,13 +77,14 @@ TEST(DedupeWindow, MemoryIsBoundedPerClientAndInClients) {
   EXPECT_FALSE(d.firstTime(rid(1, 1)));  // touches client 1
   EXPECT_TRUE(d.firstTime(rid(3, 1)));
   EXPECT_EQ(d.clientsTracked(), 2u);
-  EXPECT_TRUE(d.firstTime(rid(2, 1)));   // forgotten with its client
+  EXPECT_TRUE(d.firstTime(rid(2, 1)));  // forgotten with its client
   EXPECT_EQ(d.clientsTracked(), 2u);
 }
 
 TEST(RequestId, PrintsHexAndSeq) {
   RequestId id;
-  for (std::size_t i = 0; i < id.client.size(); ++i) id.client[i] = static_cast<std::uint8_t>(i * 17);
+  for (std::size_t i = 0; i < id.client.size(); ++i)
+    id.client[i] = static_cast<std::uint8_t>(i * 17);
   id.seq = 42;
   EXPECT_EQ(id.toString(), "00112233445566778899aabbccddeeff:42");
 }

@@ -1,5 +1,4 @@
 #include <gtest/gtest.h>
-
 #include <spdlog/sinks/ostream_sink.h>
 #include <spdlog/spdlog.h>
 
@@ -20,8 +19,8 @@ TEST(TokenBucket, BurstThenRefillAtTheRate) {
   EXPECT_TRUE(b.tryTake(t0));
   EXPECT_TRUE(b.tryTake(t0));
   EXPECT_FALSE(b.tryTake(t0));
-  EXPECT_FALSE(b.tryTake(t0 + milliseconds(50)));   // half a token
-  EXPECT_TRUE(b.tryTake(t0 + milliseconds(100)));   // one token refilled
+  EXPECT_FALSE(b.tryTake(t0 + milliseconds(50)));  // half a token
+  EXPECT_TRUE(b.tryTake(t0 + milliseconds(100)));  // one token refilled
   EXPECT_FALSE(b.tryTake(t0 + milliseconds(100)));
   EXPECT_TRUE(b.tryTake(t0 + milliseconds(10000)));  // capped at the burst
   EXPECT_TRUE(b.tryTake(t0 + milliseconds(10000)));

@@ -14,7 +14,7 @@ namespace hppm::server {
 /// Multi-producer multi-consumer bounded FIFO. Thread-safe.
 template <typename T>
 class BoundedQueue {
-public:
+ public:
   /// `capacity` >= 1 items.
   explicit BoundedQueue(std::size_t capacity) : capacity_(capacity == 0 ? 1 : capacity) {}
 
@@ -67,7 +67,7 @@ public:
     return closed_;
   }
 
-private:
+ private:
   const std::size_t capacity_;
   mutable std::mutex mutex_;
   std::condition_variable ready_;

@@ -17,32 +17,32 @@ namespace hppm::server {
 
 /// Size and time limits applied to every request on receipt (all at most the IDL bounds).
 struct RequestLimits {
-  std::uint32_t max_circles = 50000;        ///< circles in an uploaded map
-  std::uint32_t max_path_points = 200000;   ///< points in a reply path (output check)
-  std::uint32_t max_string_length = 128;    ///< map ids (bytes)
-  double max_deadline_ms = 60000.0;         ///< a request's deadline is capped to this
+  std::uint32_t max_circles = 50000;       ///< circles in an uploaded map
+  std::uint32_t max_path_points = 200000;  ///< points in a reply path (output check)
+  std::uint32_t max_string_length = 128;   ///< map ids (bytes)
+  double max_deadline_ms = 60000.0;        ///< a request's deadline is capped to this
 };
 
 /// The whole daemon configuration. Defaults are the values of `config/hppmd.json`.
 struct ServerConfig {
-  std::uint32_t domain_id = 0;      ///< DDS domain id, [0, 232]
-  std::string dds_profile;          ///< Cyclone XML file; empty = use CYCLONEDDS_URI as set
-  std::string server_id;            ///< ServerStatus key; empty = "hppmd-<host>-<pid>"
-  std::uint32_t workers = 2;        ///< worker threads, [1, 256]
+  std::uint32_t domain_id = 0;        ///< DDS domain id, [0, 232]
+  std::string dds_profile;            ///< Cyclone XML file; empty = use CYCLONEDDS_URI as set
+  std::string server_id;              ///< ServerStatus key; empty = "hppmd-<host>-<pid>"
+  std::uint32_t workers = 2;          ///< worker threads, [1, 256]
   std::uint32_t queue_capacity = 64;  ///< accepted-but-not-started requests, [1, 100000]
   RequestLimits limits;
   /// Defaults for the option fields a request leaves 0 (the strategy always comes from the
   /// request). deadline_ms must be > 0: every job has a deadline.
   common::PlannerOptions planner{common::Strategy::Robust, 5000.0};
-  std::string map_dir;              ///< *.map.json preloaded at start; empty = none
-  std::uint32_t map_versions_kept = 2;  ///< newest versions kept per map id, [1, 100]
-  std::uint32_t max_maps = 256;     ///< distinct map ids held, [1, 100000]
-  std::string log_level = "info";   ///< trace|debug|info|warn|error|critical|off
-  std::uint32_t status_period_ms = 500;  ///< ServerStatus publish period, [50, 60000]
+  std::string map_dir;                     ///< *.map.json preloaded at start; empty = none
+  std::uint32_t map_versions_kept = 2;     ///< newest versions kept per map id, [1, 100]
+  std::uint32_t max_maps = 256;            ///< distinct map ids held, [1, 100000]
+  std::string log_level = "info";          ///< trace|debug|info|warn|error|critical|off
+  std::uint32_t status_period_ms = 500;    ///< ServerStatus publish period, [50, 60000]
   std::uint32_t shutdown_grace_ms = 2000;  ///< on SIGTERM, time before in-flight work is cancelled
-  std::uint32_t dedupe_window = 1024;  ///< remembered (client id, seq) pairs per client
+  std::uint32_t dedupe_window = 1024;      ///< remembered (client id, seq) pairs per client
   std::uint32_t max_clients_tracked = 1024;  ///< clients whose dedupe windows are kept (LRU)
-  bool fault_injection = false;     ///< serve "fault-<code>" map ids from the fault backend
+  bool fault_injection = false;  ///< serve "fault-<code>" map ids from the fault backend
 };
 
 /// Parses and validates a configuration document. Missing keys keep their defaults.
@@ -63,7 +63,7 @@ common::Status validateConfig(const ServerConfig& config);
 struct CommandLine {
   bool help = false;
   bool version = false;
-  std::string config_path;  ///< --config FILE (empty = built-in defaults)
+  std::string config_path;                     ///< --config FILE (empty = built-in defaults)
   std::vector<std::string> overrides_applied;  ///< names of flags given, for the start-up log
   // Overrides: applied on top of the config file (set only when the flag was given).
   bool has_domain = false;

@@ -20,7 +20,7 @@ namespace hppm::server {
 
 /// Thread-safe.
 class DedupeWindow {
-public:
+ public:
   DedupeWindow(std::size_t window, std::size_t max_clients);
 
   /// Records `id`. @return true when it is new (answer it), false when seen before.
@@ -28,7 +28,7 @@ public:
 
   std::size_t clientsTracked() const;
 
-private:
+ private:
   struct PerClient {
     std::unordered_set<std::uint64_t> seqs;
     std::deque<std::uint64_t> order;  // insertion order, to evict the oldest

@@ -23,13 +23,12 @@ class RateLimitedLog;
 /// @return Ok, InvalidPath (broken path), RequestTooLarge (too many points) or Internal
 /// (unknown status code), the message saying what failed.
 common::Status checkOutput(const common::PlanResult& result, const common::PlanRequest& request,
-                           std::uint32_t max_path_points,
-                           const common::PreparedMap* map = nullptr);
+                           std::uint32_t max_path_points, const common::PreparedMap* map = nullptr);
 
 /// Runs `backend.plan()` for `job`, never throws. An escaped exception becomes Internal;
-/// a failed output check (on job.map when the job has one) replaces the result by the check's status (path cleared); a
-/// non-Ok result always has an empty path. `errors` (may be null) receives one rate-limited
-/// line per failure, carrying the request id.
+/// a failed output check (on job.map when the job has one) replaces the result by the check's
+/// status (path cleared); a non-Ok result always has an empty path. `errors` (may be null) receives
+/// one rate-limited line per failure, carrying the request id.
 common::PlanResult runJob(PlannerBackend& backend, const PlanJob& job,
                           const common::StopCondition& stop, common::TaskExecutor& executor,
                           std::uint32_t max_path_points, RateLimitedLog* errors) noexcept;

@@ -28,7 +28,7 @@ class RateLimitedLog;
 
 /// Thread-safe.
 class JobScheduler {
-public:
+ public:
   using Clock = std::chrono::steady_clock;
   /// Receives every accepted job's result exactly once, on a worker thread.
   using ReplySink = std::function<void(const PlanJob&, common::PlanResult&&)>;
@@ -64,7 +64,7 @@ public:
   /// Accepted and not yet answered (queued + running).
   std::size_t outstanding() const;
 
-private:
+ private:
   void runOne() noexcept;
 
   Post post_;

@@ -17,14 +17,14 @@ struct LatencyPercentiles {
 
 /// Thread-safe.
 class LatencyStats {
-public:
+ public:
   /// Remembers the last `window` (>= 1) samples.
   explicit LatencyStats(std::size_t window = 4096);
   void add(double ms);
   /// Nearest-rank percentiles of the remembered samples (all 0 when empty).
   LatencyPercentiles percentiles() const;
 
-private:
+ private:
   mutable std::mutex mutex_;
   std::vector<double> ring_;
   std::size_t next_ = 0;

@@ -27,7 +27,7 @@ struct MapVersion {
 
 /// Thread-safe, versioned map store.
 class MapRegistry {
-public:
+ public:
   /// Keeps the newest `versions_kept` (>= 1) versions of at most `max_maps` ids; refuses maps
   /// with more than `max_circles` circles.
   MapRegistry(std::size_t versions_kept, std::size_t max_maps, std::uint32_t max_circles);
@@ -53,14 +53,13 @@ public:
 
   std::uint32_t maxCircles() const noexcept { return max_circles_; }
 
-private:
+ private:
   const std::size_t versions_kept_;
   const std::size_t max_maps_;
   const std::uint32_t max_circles_;
   mutable std::mutex mutex_;
   // id -> version -> map (std::map keeps versions ordered: rbegin() is the newest).
-  std::map<std::string, std::map<std::uint32_t, std::shared_ptr<const common::PreparedMap>>>
-      maps_;
+  std::map<std::string, std::map<std::uint32_t, std::shared_ptr<const common::PreparedMap>>> maps_;
 };
 
 /// Result of preloading one file.

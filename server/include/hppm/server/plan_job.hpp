@@ -21,9 +21,9 @@ struct PlanJob {
   std::uint32_t map_version = 0;  ///< the version planned on (0 for fault-injected jobs)
   /// The prepared map; null only for jobs a backend serves without a map (fault injection).
   std::shared_ptr<const common::PreparedMap> map;
-  common::PlanRequest request;    ///< options completed: deadline_ms > 0, capped
-  Clock::time_point received{};   ///< when the sample was taken (latency, deadline base)
-  Clock::time_point deadline{};   ///< received + request.options.deadline_ms
+  common::PlanRequest request;   ///< options completed: deadline_ms > 0, capped
+  Clock::time_point received{};  ///< when the sample was taken (latency, deadline base)
+  Clock::time_point deadline{};  ///< received + request.options.deadline_ms
 };
 
 }  // namespace hppm::server

@@ -17,7 +17,7 @@ namespace hppm::server {
 
 /// A planner the workers call. plan() may throw: the job runner catches everything.
 class PlannerBackend {
-public:
+ public:
   virtual ~PlannerBackend() = default;
   /// Short name for logs ("hppm", "fault-injecting").
   virtual std::string_view name() const noexcept = 0;
@@ -31,7 +31,7 @@ public:
 
 /// The real planner: common::plan() on the job's prepared map.
 class CorePlannerBackend final : public PlannerBackend {
-public:
+ public:
   std::string_view name() const noexcept override { return "hppm"; }
   common::PlanResult plan(const PlanJob& job, const common::StopCondition& stop,
                           common::TaskExecutor& executor) override;
@@ -49,7 +49,7 @@ public:
 ///   fault-huge-path               ok with more points than any limit allows
 /// Any other "fault-..." id gives invalid_request naming the id.
 class FaultInjectingBackend final : public PlannerBackend {
-public:
+ public:
   explicit FaultInjectingBackend(std::unique_ptr<PlannerBackend> real);
   std::string_view name() const noexcept override { return "fault-injecting"; }
   bool servesWithoutMap(std::string_view map_id) const noexcept override;
@@ -59,7 +59,7 @@ public:
   /// The "fault-" prefix.
   static constexpr std::string_view kPrefix = "fault-";
 
-private:
+ private:
   std::unique_ptr<PlannerBackend> real_;
 };
 

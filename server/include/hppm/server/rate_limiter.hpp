@@ -18,7 +18,7 @@ namespace hppm::server {
 /// Classic token bucket: `burst` tokens, refilled at `rate_per_s`. Time is passed in so the
 /// behaviour is testable without sleeping. Thread-safe.
 class TokenBucket {
-public:
+ public:
   using Clock = std::chrono::steady_clock;
 
   TokenBucket(double rate_per_s, double burst);
@@ -26,7 +26,7 @@ public:
   /// Takes one token if available at time `now`. @return whether one was taken.
   bool tryTake(Clock::time_point now = Clock::now());
 
-private:
+ private:
   const double rate_per_s_;
   const double burst_;
   std::mutex mutex_;
@@ -38,20 +38,20 @@ private:
 /// Logs errors/warnings through a token bucket; counts what it suppressed and reports the
 /// count with the next line that gets through. Thread-safe.
 class RateLimitedLog {
-public:
+ public:
   RateLimitedLog(std::shared_ptr<spdlog::logger> logger, double rate_per_s, double burst);
 
   /// Logs `message` at error level unless rate-limited. @return whether it was logged.
-  bool error(const std::string& message, TokenBucket::Clock::time_point now =
-                                             TokenBucket::Clock::now());
+  bool error(const std::string& message,
+             TokenBucket::Clock::time_point now = TokenBucket::Clock::now());
   /// Same at warn level (shares the bucket).
-  bool warn(const std::string& message, TokenBucket::Clock::time_point now =
-                                            TokenBucket::Clock::now());
+  bool warn(const std::string& message,
+            TokenBucket::Clock::time_point now = TokenBucket::Clock::now());
 
   /// Lines suppressed so far (total).
   std::uint64_t suppressed() const;
 
-private:
+ private:
   bool emit(int level, const std::string& message, TokenBucket::Clock::time_point now);
 
   std::shared_ptr<spdlog::logger> logger_;

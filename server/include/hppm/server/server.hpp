@@ -27,16 +27,16 @@ namespace hppm::server {
 
 /// Counters reported in ServerStatus (a snapshot).
 struct ServerCounters {
-  std::uint64_t served = 0;    ///< accepted requests answered ok
-  std::uint64_t failed = 0;    ///< accepted requests answered with a non-ok status
-  std::uint64_t rejected = 0;  ///< requests refused at intake (invalid, unknown map, busy...)
-  std::uint64_t dropped = 0;   ///< samples that failed wire validation
+  std::uint64_t served = 0;      ///< accepted requests answered ok
+  std::uint64_t failed = 0;      ///< accepted requests answered with a non-ok status
+  std::uint64_t rejected = 0;    ///< requests refused at intake (invalid, unknown map, busy...)
+  std::uint64_t dropped = 0;     ///< samples that failed wire validation
   std::uint64_t duplicates = 0;  ///< (client id, seq) pairs seen again and ignored
   std::uint64_t busy = 0;        ///< of `rejected`: refused because the queue was full
 };
 
 class Server {
-public:
+ public:
   /// Creates the DDS participant and entities, the worker pool and the backend, and preloads
   /// the configured map directory (bad files are logged and skipped).
   /// @return Internal naming the DDS failure.
@@ -57,7 +57,7 @@ public:
 
   ServerCounters counters() const;
 
-private:
+ private:
   struct Impl;
   explicit Server(std::unique_ptr<Impl> impl);
   std::unique_ptr<Impl> impl_;
