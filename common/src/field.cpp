@@ -16,8 +16,17 @@
 // The hot loop is compiled twice (AVX2 and baseline) and picked at load time, so the build
 // stays portable (no -march=native). The clones compute bit-identical results: the loop
 // has a fixed accumulation order, and FMA contraction is off in ISO C++ mode.
+// Not under ThreadSanitizer: the clones' ifunc resolver runs during relocation, before the
+// TSan runtime is initialised, and crashes every instrumented binary at start-up.
+#if defined(__SANITIZE_THREAD__)
+#define HPPM_FIELD_NO_CLONES_TSAN 1
+#elif defined(__has_feature)
+#if __has_feature(thread_sanitizer)
+#define HPPM_FIELD_NO_CLONES_TSAN 1
+#endif
+#endif
 #if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__ELF__) && \
-    !defined(HPPM_NO_TARGET_CLONES)
+    !defined(HPPM_NO_TARGET_CLONES) && !defined(HPPM_FIELD_NO_CLONES_TSAN)
 #define HPPM_FIELD_CLONES __attribute__((target_clones("avx2", "default")))
 #else
 #define HPPM_FIELD_CLONES
