@@ -6,6 +6,7 @@
 // (InlineExecutor), timed manually around plan() only. Reported per benchmark:
 //   time      median (and mean/stddev) over repetitions, plus the custom "max" statistic
 //   worst_ms  the slowest single path seen in a repetition (its "max" row: the worst case)
+//   worst_cpu_ms  the same in thread CPU time (unaffected by other processes on the machine)
 //   steps     spherical-algorithm steps of the path
 //   ratio     length / exact optimum (tests/data/maps/*.optimal.json); 0 when not ok
 //   ok        1 when the result is ok (its mean over repetitions is the success rate)
@@ -15,6 +16,7 @@
 // Environment: HPPM_BENCH_REPETITIONS (default 5), HPPM_BENCH_DEADLINE_MS (default 2000),
 // HPPM_BENCH_MIN_TIME (seconds per repetition, default 0.02).
 #include <benchmark/benchmark.h>
+#include <time.h>
 
 #include <algorithm>
 #include <chrono>
@@ -62,12 +64,21 @@ struct Scenario {
 /// What one benchmark observed, for the closing summary.
 struct Observation {
   std::vector<double> times_ms;
+  std::vector<double> cpu_ms;
   bool ok = false;
   double ratio = 0.0;
   std::uint64_t steps = 0;
 };
 std::mutex g_mutex;
 std::map<std::string, std::map<std::string, Observation>> g_observed;  // family -> query
+
+/// CPU time of the calling thread, ms. plan() runs on this thread (InlineExecutor), so this
+/// is the path's CPU cost whatever else loads the machine.
+double threadCpuMs() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) * 1e3 + static_cast<double>(ts.tv_nsec) * 1e-6;
+}
 
 std::string readFile(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -111,14 +122,19 @@ void runPath(benchmark::State& state, const Scenario* sc, const BenchQuery* q,
   const PlanRequest request{q->start, q->goal, options};
   PlanResult last;
   double worst_ms = 0.0;
-  std::vector<double> times;
+  double worst_cpu_ms = 0.0;
+  std::vector<double> times, cpu;
   for (auto _ : state) {
     const StopCondition stop =
         StopCondition::after(std::chrono::duration_cast<std::chrono::nanoseconds>(
             std::chrono::duration<double, std::milli>(deadline_ms)));
+    const double c0 = threadCpuMs();
     const auto t0 = Clock::now();
     last = plan(*sc->prepared, request, stop, executor);
     const double seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+    const double cpu_ms = threadCpuMs() - c0;
+    worst_cpu_ms = std::max(worst_cpu_ms, cpu_ms);
+    cpu.push_back(cpu_ms);
     state.SetIterationTime(seconds);
     worst_ms = std::max(worst_ms, seconds * 1e3);
     times.push_back(seconds * 1e3);
@@ -127,6 +143,7 @@ void runPath(benchmark::State& state, const Scenario* sc, const BenchQuery* q,
   const bool ok = last.status == StatusCode::Ok;
   const double ratio = (ok && q->optimum > 0) ? last.length / q->optimum : 0.0;
   state.counters["worst_ms"] = worst_ms;
+  state.counters["worst_cpu_ms"] = worst_cpu_ms;
   state.counters["steps"] = static_cast<double>(last.steps);
   state.counters["ratio"] = ratio;
   state.counters["ok"] = ok ? 1.0 : 0.0;
@@ -135,6 +152,7 @@ void runPath(benchmark::State& state, const Scenario* sc, const BenchQuery* q,
   std::lock_guard lock(g_mutex);
   Observation& o = g_observed[family][q->label];
   o.times_ms.insert(o.times_ms.end(), times.begin(), times.end());
+  o.cpu_ms.insert(o.cpu_ms.end(), cpu.begin(), cpu.end());
   o.ok = ok;
   o.ratio = ratio;
   o.steps = last.steps;
@@ -147,39 +165,44 @@ double median(std::vector<double> v) {
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
+double p90(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  return v[std::min(v.size() - 1, (v.size() * 9) / 10)];
+}
+
+double maxOf(const std::vector<double>& v) {
+  return v.empty() ? 0.0 : *std::max_element(v.begin(), v.end());
+}
+
 void printSummary() {
-  std::printf("\nSummary (one core; time per path in ms over every timed iteration):\n");
-  std::printf("%-28s %8s %10s %10s %10s %12s %12s\n", "family", "ok", "median_ms", "p90_ms",
-              "worst_ms", "median_ratio", "worst_ratio");
+  std::printf(
+      "\nSummary (one core; ms per path over every timed iteration; wall and thread CPU):\n");
+  std::printf("%-28s %7s %9s %9s %9s %9s %9s %9s %8s %8s\n", "family", "ok", "med_ms", "p90_ms",
+              "worst_ms", "med_cpu", "p90_cpu", "worst_cpu", "med_len", "worst_len");
   for (const auto& [family, queries] : g_observed) {
-    std::vector<double> all_times, medians, ratios;
+    std::vector<double> wall_all, cpu_all, wall_medians, cpu_medians, ratios;
     std::size_t ok = 0;
     for (const auto& [label, o] : queries) {
-      all_times.insert(all_times.end(), o.times_ms.begin(), o.times_ms.end());
-      medians.push_back(median(o.times_ms));
+      wall_all.insert(wall_all.end(), o.times_ms.begin(), o.times_ms.end());
+      cpu_all.insert(cpu_all.end(), o.cpu_ms.begin(), o.cpu_ms.end());
+      wall_medians.push_back(median(o.times_ms));
+      cpu_medians.push_back(median(o.cpu_ms));
       if (o.ok) {
         ++ok;
         if (o.ratio > 0) ratios.push_back(o.ratio);
       }
     }
-    std::sort(medians.begin(), medians.end());
-    const double p90 =
-        medians.empty()
-            ? 0.0
-            : medians[(medians.size() * 9) / 10 >= medians.size() ? medians.size() - 1
-                                                                  : (medians.size() * 9) / 10];
-    const double worst =
-        all_times.empty() ? 0.0 : *std::max_element(all_times.begin(), all_times.end());
-    const double worst_ratio =
-        ratios.empty() ? 0.0 : *std::max_element(ratios.begin(), ratios.end());
     char okcol[32];
     std::snprintf(okcol, sizeof okcol, "%zu/%zu", ok, queries.size());
-    std::printf("%-28s %8s %10.3f %10.3f %10.3f %12.4f %12.4f\n", family.c_str(), okcol,
-                median(medians), p90, worst, median(ratios), worst_ratio);
+    std::printf("%-28s %7s %9.3f %9.3f %9.3f %9.3f %9.3f %9.3f %8.4f %8.4f\n", family.c_str(),
+                okcol, median(wall_medians), p90(wall_medians), maxOf(wall_all),
+                median(cpu_medians), p90(cpu_medians), maxOf(cpu_all), median(ratios),
+                maxOf(ratios));
   }
   std::printf(
-      "(median_ms: median over queries of each query's median time; p90 over queries;\n"
-      " worst_ms: slowest single path; ratio = length / exact optimum, ok paths only)\n");
+      "(med: median over queries of each query's median time; p90: 90th percentile of those;\n"
+      " worst: slowest single path; len: length / exact optimum over ok paths)\n");
 }
 
 std::string cpuModel() {
