@@ -36,6 +36,10 @@ bool RateLimitedLog::error(const std::string& message, TokenBucket::Clock::time_
   return emit(spdlog::level::err, message, now);
 }
 
+bool RateLimitedLog::info(const std::string& message, TokenBucket::Clock::time_point now) {
+  return emit(spdlog::level::info, message, now);
+}
+
 bool RateLimitedLog::warn(const std::string& message, TokenBucket::Clock::time_point now) {
   return emit(spdlog::level::warn, message, now);
 }

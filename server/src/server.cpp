@@ -44,6 +44,10 @@ constexpr auto kShutdownPoll = std::chrono::milliseconds(10);
 // Error lines: at most 20 per second sustained, bursts of 50.
 constexpr double kErrorLogRate = 20.0;
 constexpr double kErrorLogBurst = 50.0;
+// Refused requests (busy, invalid...) are normal operation but can come in floods: at most
+// 50 lines per second sustained, bursts of 200; the counters keep the exact numbers.
+constexpr double kRejectLogRate = 50.0;
+constexpr double kRejectLogBurst = 200.0;
 
 double msSince(Clock::time_point t0, Clock::time_point t1 = Clock::now()) {
   return std::chrono::duration<double, std::milli>(t1 - t0).count();
@@ -71,6 +75,7 @@ struct Server::Impl {
   ServerConfig config;
   std::shared_ptr<spdlog::logger> log;
   RateLimitedLog errors;
+  RateLimitedLog rejects;
   std::string server_id;
   Clock::time_point started = Clock::now();
 
@@ -106,6 +111,7 @@ struct Server::Impl {
       : config(c),
         log(std::move(l)),
         errors(log, kErrorLogRate, kErrorLogBurst),
+        rejects(log, kRejectLogRate, kRejectLogBurst),
         server_id(c.server_id.empty() ? defaultServerId() : c.server_id),
         participant(std::move(p)),
         requests(std::move(rq)),
@@ -147,7 +153,7 @@ struct Server::Impl {
     ++rejected;
     if (why.code() == StatusCode::Busy) ++busy;
     const RequestId id{req.client_id, req.seq};
-    log->info("req {} map '{}': rejected {}", id.toString(), req.map_id, why.toString());
+    rejects.info("req " + id.toString() + " map '" + req.map_id + "': rejected " + why.toString());
     PlanResult r;
     r.status = why.code();
     r.message = why.message();

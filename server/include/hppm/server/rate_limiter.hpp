@@ -44,6 +44,9 @@ class RateLimitedLog {
   /// Logs `message` at error level unless rate-limited. @return whether it was logged.
   bool error(const std::string& message,
              TokenBucket::Clock::time_point now = TokenBucket::Clock::now());
+  /// Same at info level (shares the bucket).
+  bool info(const std::string& message,
+            TokenBucket::Clock::time_point now = TokenBucket::Clock::now());
   /// Same at warn level (shares the bucket).
   bool warn(const std::string& message,
             TokenBucket::Clock::time_point now = TokenBucket::Clock::now());
