@@ -460,10 +460,9 @@ Result<std::uint32_t> Client::uploadMap(const common::Map& map,
     return Status(StatusCode::Timeout, "no upload acknowledgement within " + ms(timeout));
   }
   if (!ack->status) return ack->status;
-  {
-    std::lock_guard lock(m.mutex);
-    m.uploaded[ack->map_id] = ack->version;
-  }
+  lock.lock();
+  m.uploaded[ack->map_id] = ack->version;
+  lock.unlock();
   return ack->version;
 }
 

@@ -7,6 +7,8 @@
 //                         conversion; the paths must be identical. median_ms/worst_ms are
 //                         the round trip's; overhead_ms = median of (round trip - in-process)
 //                         per pair (target <= 0.5 ms), overhead_worst_ms its maximum.
+//  BM_RoundTripIdleClients/<n>  the paper-200 round trip with n idle clients connected: the
+//                         cost of reply routing by per-client content filter.
 //  BM_Throughput/<w>      every paper-2000-s1 query (the file's queries repeated to a batch)
 //                         sent at once to an hppmd with w workers (1 and 2), time until the
 //                         last reply. Counter req_per_s; speedup_vs_1 on the 2-worker row
@@ -174,6 +176,34 @@ void BM_RoundTrip(benchmark::State& state, const std::string& name) {
       diff.empty() ? 0.0 : *std::max_element(diff.begin(), diff.end());
 }
 
+// Reply routing cost: every client's reader sees every reply and drops the others' by its
+// content filter. Same round trip as BM_RoundTrip (paper-200-s1), with N idle clients
+// (own participants) connected to the same server.
+void BM_RoundTripIdleClients(benchmark::State& state) {
+  const Scenario& s = scenario("paper-200-s1");
+  const Query& q = s.queries.front();
+  Service& svc = service(196, 1);
+  std::vector<hppm::client::Client> idle;
+  for (std::int64_t i = 0; i < state.range(0); ++i) {
+    hppm::client::ClientOptions co;
+    co.domain_id = 196;
+    auto c = hppm::client::Client::create(co);
+    if (!c || !c.value().connect(20s)) {
+      state.SkipWithError("idle client cannot connect");
+      return;
+    }
+    idle.push_back(std::move(c).value());
+  }
+  std::vector<double> times;
+  for (auto _ : state) {
+    const auto t0 = Clock::now();
+    PlanResult r = svc.client->plan({"paper-200-s1", 0, q.start, q.goal, benchOptions()}, 60s);
+    times.push_back(ms(Clock::now() - t0));
+    if (r.status != StatusCode::Ok) state.SkipWithError("remote plan not ok");
+  }
+  report(state, times);
+}
+
 void BM_Throughput(benchmark::State& state) {
   const unsigned workers = static_cast<unsigned>(state.range(0));
   const Scenario& s = scenario("paper-2000-s1");
@@ -222,6 +252,10 @@ int main(int argc, char** argv) {
                                  [name](benchmark::State& st) { BM_RoundTrip(st, name); })
         ->Unit(benchmark::kMillisecond);
   }
+  benchmark::RegisterBenchmark("BM_RoundTripIdleClients/paper-200-s1", BM_RoundTripIdleClients)
+      ->Arg(0)
+      ->Arg(7)
+      ->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("BM_Throughput/workers", BM_Throughput)
       ->Arg(1)
       ->Arg(2)

@@ -124,9 +124,11 @@ public:
   common::Result<std::uint32_t> uploadMap(const common::Map& map,
                                           std::chrono::milliseconds timeout);
 
-  /// The maps the server holds (waits until the registry has as many maps as the server's
-  /// status reports, or the timeout). Sorted by id. @return the list, or Timeout when no
-  /// server is available.
+  /// The maps the server holds, sorted by id. The registry is complete when the server's
+  /// status published after the first registry call (hppmd publishes one every
+  /// status_period_ms) counts no more maps than were received, and every map this client
+  /// uploaded is there at its acknowledged version; otherwise it returns what it has when
+  /// the timeout passes. @return the list, or Timeout when no server is available.
   common::Result<std::vector<MapInfo>> listMaps();
   common::Result<std::vector<MapInfo>> listMaps(std::chrono::milliseconds timeout);
 
