@@ -73,8 +73,9 @@ int run(int argc, char** argv) {
         } else {
           value = a.substr(9);
         }
-        // Cyclone DDS domain ids are 0..230 (the port mapping has room for no more).
-        global.domain = static_cast<unsigned>(parseUnsigned(value, "--domain", 230));
+        // DDS domain ids 0..232: the standard port mapping (7400 + 250 * id) has room for no more;
+        // the same range hppmd accepts.
+        global.domain = static_cast<unsigned>(parseUnsigned(value, "--domain", 232));
         continue;
       }
       if (!a.empty() && a[0] == '-') throw UsageError("unknown option '" + a + "'");
