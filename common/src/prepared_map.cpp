@@ -1,17 +1,22 @@
 // PreparedMap: validated map in configuration space, normalised frame, spatial index.
+#include <algorithm>
 #include <utility>
 
 #include "hppm/common/planner.hpp"
 #include "prepared_map_data.hpp"
+#include "strategy_tuning.hpp"
 
 namespace hppm::common {
 
 Result<std::shared_ptr<const PreparedMap>> PreparedMap::build(Map map) {
   if (Status s = validateMap(map); !s) return s;
   ConfigSpace space = toConfigSpace(map);
-  auto data = std::make_unique<detail::PreparedMapData>(space.circles);
+  const double longer = std::max(space.bounds.width(), space.bounds.height());
+  auto data = std::make_unique<detail::PreparedMapData>(
+      space.circles, detail::strategy_tuning::kClearance * longer);
+  data->free_space_grids = detail::makeFreeSpaceGridCache();
   data->origin = space.bounds.min;
-  data->scale = std::max(space.bounds.width(), space.bounds.height());
+  data->scale = longer;
   data->norm_bounds = {data->toNormalised(space.bounds.min), data->toNormalised(space.bounds.max)};
   data->norm_circles.reserve(space.circles.size());
   for (const Circle& c : space.circles) {

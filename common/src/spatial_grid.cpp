@@ -1,4 +1,4 @@
-// Uniform grid over circles (see spatial_grid.hpp).
+// The one spatial index over circles (see spatial_grid.hpp).
 #include "spatial_grid.hpp"
 
 #include <algorithm>
@@ -9,12 +9,6 @@ namespace hppm::common::detail {
 namespace {
 
 constexpr int kMaxCellsPerAxis = 1024;
-
-int clampIndex(double v, int n) noexcept {
-  if (!(v >= 0.0)) return 0;  // also NaN
-  if (v >= static_cast<double>(n - 1)) return n - 1;
-  return static_cast<int>(v);
-}
 
 }  // namespace
 
@@ -35,11 +29,11 @@ double segmentDistanceSquared(Vec2 a, Vec2 b, Vec2 c) noexcept {
   return std::min({px * px + py * py, da, db});
 }
 
-CircleGrid::CircleGrid(std::span<const Circle> circles) {
+CircleGrid::CircleGrid(std::span<const Circle> circles, double pad) : pad_(std::max(pad, 0.0)) {
   const std::size_t n = circles.size();
   x_.resize(n);
   y_.resize(n);
-  r2_.resize(n);
+  r_.resize(n);
   if (n == 0) return;
   double min_x = std::numeric_limits<double>::infinity(), min_y = min_x;
   double max_x = -min_x, max_y = -min_x;
@@ -48,11 +42,12 @@ CircleGrid::CircleGrid(std::span<const Circle> circles) {
     const Circle& c = circles[i];
     x_[i] = c.x;
     y_[i] = c.y;
-    r2_[i] = c.r * c.r;
-    min_x = std::min(min_x, c.x - c.r);
-    min_y = std::min(min_y, c.y - c.r);
-    max_x = std::max(max_x, c.x + c.r);
-    max_y = std::max(max_y, c.y + c.r);
+    r_[i] = c.r;
+    const double rp = c.r + pad_;
+    min_x = std::min(min_x, c.x - rp);
+    min_y = std::min(min_y, c.y - rp);
+    max_x = std::max(max_x, c.x + rp);
+    max_y = std::max(max_y, c.y + rp);
     sum_r += c.r;
   }
   const double w = std::max(max_x - min_x, 1e-300);
@@ -72,10 +67,11 @@ CircleGrid::CircleGrid(std::span<const Circle> circles) {
   // Two passes (count, fill) into CSR arrays.
   std::vector<std::uint32_t> count(static_cast<std::size_t>(nx_) * ny_ + 1, 0);
   auto range = [&](const Circle& c, int& i0, int& i1, int& j0, int& j1) {
-    i0 = clampIndex((c.x - c.r - origin_x_) * inv_cell_, nx_);
-    i1 = clampIndex((c.x + c.r - origin_x_) * inv_cell_, nx_);
-    j0 = clampIndex((c.y - c.r - origin_y_) * inv_cell_, ny_);
-    j1 = clampIndex((c.y + c.r - origin_y_) * inv_cell_, ny_);
+    const double rp = c.r + pad_;
+    i0 = clampIndex((c.x - rp - origin_x_) * inv_cell_ - kEdgeMargin, nx_);
+    i1 = clampIndex((c.x + rp - origin_x_) * inv_cell_ + kEdgeMargin, nx_);
+    j0 = clampIndex((c.y - rp - origin_y_) * inv_cell_ - kEdgeMargin, ny_);
+    j1 = clampIndex((c.y + rp - origin_y_) * inv_cell_ + kEdgeMargin, ny_);
   };
   for (std::size_t k = 0; k < n; ++k) {
     int i0, i1, j0, j1;
@@ -101,7 +97,14 @@ CircleGrid::CircleGrid(std::span<const Circle> circles) {
   }
 }
 
-std::ptrdiff_t CircleGrid::firstContaining(Vec2 p) const noexcept {
+bool CircleGrid::containsPoint(std::uint32_t i, Vec2 p, double clearance) const noexcept {
+  const double dx = p.x - x_[i];
+  const double dy = p.y - y_[i];
+  const double r = r_[i] + clearance;
+  return dx * dx + dy * dy <= r * r;
+}
+
+std::ptrdiff_t CircleGrid::firstContaining(Vec2 p, double clearance) const noexcept {
   if (x_.empty()) return -1;
   const double fx = (p.x - origin_x_) * inv_cell_;
   const double fy = (p.y - origin_y_) * inv_cell_;
@@ -112,15 +115,14 @@ std::ptrdiff_t CircleGrid::firstContaining(Vec2 p) const noexcept {
   std::ptrdiff_t best = -1;
   for (std::uint32_t k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
     const std::uint32_t idx = items_[k];
-    const double dx = p.x - x_[idx];
-    const double dy = p.y - y_[idx];
-    if (dx * dx + dy * dy <= r2_[idx] && (best < 0 || idx < best)) best = idx;
+    if ((best < 0 || idx < best) && containsPoint(idx, p, clearance)) best = idx;
   }
   return best;
 }
 
-bool CircleGrid::hitsSegment(std::uint32_t i, Vec2 a, Vec2 b) const noexcept {
-  return segmentDistanceSquared(a, b, {x_[i], y_[i]}) <= r2_[i];
+bool CircleGrid::hitsSegment(std::uint32_t i, Vec2 a, Vec2 b, double clearance) const noexcept {
+  const double r = r_[i] + clearance;
+  return segmentDistanceSquared(a, b, {x_[i], y_[i]}) <= r * r;
 }
 
 // Visits every cell the segment passes through (column by column: the segment's y-range
@@ -135,9 +137,8 @@ void CircleGrid::forEachCellOnSegment(Vec2 a, Vec2 b, Visit&& visit) const noexc
   }
   if (bx < -1.0 || ax > nx_ + 1.0 || std::max(ay, by) < -1.0 || std::min(ay, by) > ny_ + 1.0)
     return;
-  constexpr double kMargin = 1e-7;  // in cells
-  const int i0 = clampIndex(ax - kMargin, nx_);
-  const int i1 = clampIndex(bx + kMargin, nx_);
+  const int i0 = clampIndex(ax - kEdgeMargin, nx_);
+  const int i1 = clampIndex(bx + kEdgeMargin, nx_);
   const double dxs = bx - ax;
   for (int i = i0; i <= i1; ++i) {
     double y_lo, y_hi;
@@ -152,33 +153,33 @@ void CircleGrid::forEachCellOnSegment(Vec2 a, Vec2 b, Visit&& visit) const noexc
       y_lo = std::min(y0, y1);
       y_hi = std::max(y0, y1);
     }
-    const int j0 = clampIndex(y_lo - kMargin, ny_);
-    const int j1 = clampIndex(y_hi + kMargin, ny_);
+    const int j0 = clampIndex(y_lo - kEdgeMargin, ny_);
+    const int j1 = clampIndex(y_hi + kEdgeMargin, ny_);
     for (int j = j0; j <= j1; ++j) {
       if (!visit(static_cast<std::size_t>(j) * nx_ + i)) return;
     }
   }
 }
 
-std::ptrdiff_t CircleGrid::firstHitBySegment(Vec2 a, Vec2 b) const noexcept {
+std::ptrdiff_t CircleGrid::firstHitBySegment(Vec2 a, Vec2 b, double clearance) const noexcept {
   std::ptrdiff_t best = -1;
   if (x_.empty()) return best;
   forEachCellOnSegment(a, b, [&](std::size_t c) {
     for (std::uint32_t k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
       const std::uint32_t idx = items_[k];
-      if ((best < 0 || idx < best) && hitsSegment(idx, a, b)) best = idx;
+      if ((best < 0 || idx < best) && hitsSegment(idx, a, b, clearance)) best = idx;
     }
     return true;
   });
   return best;
 }
 
-bool CircleGrid::segmentFree(Vec2 a, Vec2 b) const noexcept {
+bool CircleGrid::segmentFree(Vec2 a, Vec2 b, double clearance) const noexcept {
   if (x_.empty()) return true;
   bool free = true;
   forEachCellOnSegment(a, b, [&](std::size_t c) {
     for (std::uint32_t k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
-      if (hitsSegment(items_[k], a, b)) {
+      if (hitsSegment(items_[k], a, b, clearance)) {
         free = false;
         return false;
       }
@@ -186,6 +187,25 @@ bool CircleGrid::segmentFree(Vec2 a, Vec2 b) const noexcept {
     return true;
   });
   return free;
+}
+
+CircleIndex::CircleIndex(const ConfigSpace& space, double clearance)
+    : space_(&space),
+      owned_(std::make_shared<const CircleGrid>(space.circles, clearance)),
+      grid_(owned_.get()),
+      clearance_(clearance) {}
+
+bool CircleIndex::pointFree(Vec2 p) const noexcept {
+  if (!std::isfinite(p.x) || !std::isfinite(p.y) || !space_->bounds.contains(p)) return false;
+  return grid_->pointFree(p, clearance_);
+}
+
+bool CircleIndex::segmentFree(Vec2 a, Vec2 b) const noexcept {
+  if (!std::isfinite(a.x) || !std::isfinite(a.y) || !std::isfinite(b.x) || !std::isfinite(b.y))
+    return false;
+  // The bounds are convex: both end points inside means the whole segment is.
+  if (!space_->bounds.contains(a) || !space_->bounds.contains(b)) return false;
+  return grid_->segmentFree(a, b, clearance_);
 }
 
 }  // namespace hppm::common::detail

@@ -15,7 +15,7 @@
 
 #include "hppm/common/geometry.hpp"
 #include "hppm/common/map.hpp"
-#include "strategy_circle_index.hpp"
+#include "spatial_grid.hpp"
 
 namespace hppm::common::detail {
 

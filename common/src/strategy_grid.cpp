@@ -2,10 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <array>
+#include <bit>
 #include <limits>
+#include <mutex>
 #include <queue>
 #include <sstream>
 
+#include "prepared_map_data.hpp"
 #include "strategy_tuning.hpp"
 
 namespace hppm::common::detail {
@@ -68,6 +72,42 @@ FreeSpaceGrid::FreeSpaceGrid(const ConfigSpace& space, int cells_per_side, doubl
       }
     }
   }
+}
+
+struct FreeSpaceGridCache {
+  struct Slot {
+    std::once_flag once;
+    std::shared_ptr<const FreeSpaceGrid> grid;
+  };
+  std::array<Slot, 16> slots;  // slot k: 2^k cells per side
+  std::once_flag base_once;
+  int base = 0;
+};
+
+std::shared_ptr<FreeSpaceGridCache> makeFreeSpaceGridCache() {
+  return std::make_shared<FreeSpaceGridCache>();
+}
+
+std::shared_ptr<const FreeSpaceGrid> mapFreeSpaceGrid(const PreparedMap& map,
+                                                      int cells_per_side) {
+  const PreparedMapData& d = map.data();
+  auto build = [&] {
+    return std::make_shared<const FreeSpaceGrid>(d.space, cells_per_side, d.strategy_clearance);
+  };
+  const bool power_of_two = cells_per_side > 0 && (cells_per_side & (cells_per_side - 1)) == 0;
+  if (d.free_space_grids == nullptr || !power_of_two) return build();
+  const int k = std::countr_zero(static_cast<unsigned>(cells_per_side));
+  if (k >= static_cast<int>(d.free_space_grids->slots.size())) return build();
+  FreeSpaceGridCache::Slot& slot = d.free_space_grids->slots[static_cast<std::size_t>(k)];
+  std::call_once(slot.once, [&] { slot.grid = build(); });
+  return slot.grid;
+}
+
+int mapBaseResolution(const PreparedMap& map, int (*compute)(const ConfigSpace&)) {
+  FreeSpaceGridCache* cache = map.data().free_space_grids.get();
+  if (cache == nullptr) return compute(map.space());
+  std::call_once(cache->base_once, [&] { cache->base = compute(map.space()); });
+  return cache->base;
 }
 
 void FreeSpaceGrid::cellOf(Vec2 p, int& i, int& j) const {

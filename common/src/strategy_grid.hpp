@@ -15,6 +15,7 @@
 /// Rasterisation works row by row with word-wide bit ranges; no per-cell allocation.
 
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -22,7 +23,8 @@
 #include "hppm/common/geometry.hpp"
 #include "hppm/common/map.hpp"
 #include "hppm/common/stop_condition.hpp"
-#include "strategy_circle_index.hpp"
+#include "hppm/common/planner.hpp"
+#include "spatial_grid.hpp"
 
 namespace hppm::common::detail {
 
@@ -69,6 +71,16 @@ private:
   CellBits over_;   // set = entirely inside one grown circle
   CellBits under_;  // set = touched by a grown circle (+ clearance)
 };
+
+/// The map's free-space grid at `cells_per_side` (clearance: the strategies'), built once per
+/// map and resolution on first use (std::call_once; powers of two up to 2^15 are cached,
+/// other resolutions are built on every call) and then shared by every query of the map.
+std::shared_ptr<const FreeSpaceGrid> mapFreeSpaceGrid(const PreparedMap& map,
+                                                      int cells_per_side);
+
+/// `compute(map.space())`, evaluated once per map (std::call_once) and then reused: the
+/// robust strategy's base roadmap resolution (a median over all radii).
+int mapBaseResolution(const PreparedMap& map, int (*compute)(const ConfigSpace&));
 
 /// Outcome of the over-approximation connectivity test.
 struct SeparationProof {

@@ -14,7 +14,7 @@
 #include "hppm/common/plan_result.hpp"
 #include "hppm/common/planner.hpp"
 #include "hppm/common/tracker.hpp"
-#include "strategy_circle_index.hpp"
+#include "spatial_grid.hpp"
 
 namespace hppm::common::detail {
 

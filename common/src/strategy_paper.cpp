@@ -17,9 +17,10 @@
 #include <iterator>
 #include <string>
 
+#include "prepared_map_data.hpp"
 #include "strategies.hpp"
 #include "strategy_aux.hpp"
-#include "strategy_circle_index.hpp"
+#include "spatial_grid.hpp"
 #include "strategy_legs.hpp"
 #include "strategy_tuning.hpp"
 
@@ -34,7 +35,7 @@ PlanResult planPaper(const PreparedMap& map, const PlanRequest& request,
   const ConfigSpace& space = map.space();
   const double L = std::max(space.bounds.width(), space.bounds.height());
   const Vec2 a = request.start, b = request.goal;
-  const CircleIndex index(space, st::kClearance * L);
+  const CircleIndex index = map.data().strategyIndex();
 
   const int seeds = std::clamp(
       static_cast<int>(std::ceil(distance(a, b) / (st::kPaperSeedSpacing * L))) - 1,

@@ -25,7 +25,7 @@
 #include "prepared_map_data.hpp"
 #include "strategies.hpp"
 #include "strategy_aux.hpp"
-#include "strategy_circle_index.hpp"
+#include "spatial_grid.hpp"
 #include "strategy_grid.hpp"
 #include "strategy_legs.hpp"
 #include "strategy_shorten.hpp"
@@ -71,7 +71,7 @@ PlanResult planRobust(const PreparedMap& map, const PlanRequest& request,
   const ConfigSpace& space = map.space();
   const double L = std::max(space.bounds.width(), space.bounds.height());
   const Vec2 a = request.start, b = request.goal;
-  const CircleIndex index(space, st::kClearance * L);
+  const CircleIndex index = map.data().strategyIndex();
 
   // 1. Straight segment.
   if (index.segmentFree(a, b)) {
@@ -100,11 +100,11 @@ PlanResult planRobust(const PreparedMap& map, const PlanRequest& request,
     res.message = std::move(proof.reason);
     return res;
   };
-  const int base = baseResolution(space);
+  const int base = mapBaseResolution(map, &baseResolution);
   bool base_proof_done = false;
   for (int level = base; level <= 2 * base && level <= st::kProofFirstCells; level *= 2) {
-    const FreeSpaceGrid grid(space, level, st::kClearance * L);
-    if (SeparationProof proof = proveSeparated(grid, space, index, a, b); proof.separated) {
+    const auto grid = mapFreeSpaceGrid(map, level);
+    if (SeparationProof proof = proveSeparated(*grid, space, index, a, b); proof.separated) {
       return proved(proof);
     }
     base_proof_done = true;
@@ -124,8 +124,8 @@ PlanResult planRobust(const PreparedMap& map, const PlanRequest& request,
     for (Attempt& at : attempts) {
       jobs.emplace_back([&, ptr = &at]() noexcept {
         try {
-          const FreeSpaceGrid grid(space, ptr->level, st::kClearance * L);
-          ptr->roadmap = roadmapPath(grid, index, a, b, stop, ptr->stop_code);
+          const auto grid = mapFreeSpaceGrid(map, ptr->level);
+          ptr->roadmap = roadmapPath(*grid, index, a, b, stop, ptr->stop_code);
           if (ptr->roadmap) ptr->corridor = shortenPath(*ptr->roadmap, index, stop);
         } catch (...) {
           ptr->roadmap.reset();
@@ -154,8 +154,8 @@ PlanResult planRobust(const PreparedMap& map, const PlanRequest& request,
       }
     }
     if (!base_proof_done) {
-      const FreeSpaceGrid grid(space, base, st::kClearance * L);
-      if (SeparationProof proof = proveSeparated(grid, space, index, a, b); proof.separated) {
+      const auto grid = mapFreeSpaceGrid(map, base);
+      if (SeparationProof proof = proveSeparated(*grid, space, index, a, b); proof.separated) {
         return proved(proof);
       }
     }
@@ -164,7 +164,8 @@ PlanResult planRobust(const PreparedMap& map, const PlanRequest& request,
         return stopResult(sc, "while refining the roadmap at " + std::to_string(level) +
                                " cells per side");
       }
-      const FreeSpaceGrid grid(space, level, st::kClearance * L);
+      const auto grid_ptr = mapFreeSpaceGrid(map, level);
+      const FreeSpaceGrid& grid = *grid_ptr;
       if (level <= st::kProofFirstCells) {
         if (SeparationProof proof = proveSeparated(grid, space, index, a, b); proof.separated) {
           return proved(proof);

@@ -18,7 +18,7 @@
 #include "hppm/common/planner.hpp"
 #include "hppm/common/worker_pool.hpp"
 #include "strategy_aux.hpp"
-#include "strategy_circle_index.hpp"
+#include "spatial_grid.hpp"
 #include "strategy_grid.hpp"
 #include "strategy_legs.hpp"
 #include "strategy_shorten.hpp"
