@@ -3,8 +3,8 @@
 #include <utility>
 
 #include "hppm/common/planner.hpp"
+#include "hppm/common/tuning.hpp"
 #include "prepared_map_data.hpp"
-#include "strategy_tuning.hpp"
 
 namespace hppm::common {
 
@@ -13,7 +13,7 @@ Result<std::shared_ptr<const PreparedMap>> PreparedMap::build(Map map) {
   ConfigSpace space = toConfigSpace(map);
   const double longer = std::max(space.bounds.width(), space.bounds.height());
   auto data = std::make_unique<detail::PreparedMapData>(
-      space.circles, detail::strategy_tuning::kClearance * longer);
+      space.circles, tuning::kStrategyClearance * longer);
   data->free_space_grids = detail::makeFreeSpaceGridCache();
   data->origin = space.bounds.min;
   data->scale = longer;

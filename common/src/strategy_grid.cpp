@@ -1,16 +1,16 @@
 #include "strategy_grid.hpp"
 
 #include <algorithm>
-#include <cmath>
 #include <array>
 #include <bit>
+#include <cmath>
 #include <limits>
 #include <mutex>
 #include <queue>
 #include <sstream>
 
+#include "hppm/common/tuning.hpp"
 #include "prepared_map_data.hpp"
-#include "strategy_tuning.hpp"
 
 namespace hppm::common::detail {
 
@@ -377,7 +377,7 @@ std::optional<Polyline> roadmapPath(const FreeSpaceGrid& grid, const CircleIndex
       if (!lat.edgeFree(i, j, kMoves[k][0], kMoves[k][1])) continue;
       gcost[m] = ng;
       parent[m] = static_cast<std::int32_t>(c);
-      open.push({ng + strategy_tuning::kLatticeHeuristicWeight * heuristic(a, b), ng, static_cast<std::uint32_t>(m)});
+      open.push({ng + tuning::kLatticeHeuristicWeight * heuristic(a, b), ng, static_cast<std::uint32_t>(m)});
     }
   }
   if (!found) return std::nullopt;

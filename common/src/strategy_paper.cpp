@@ -17,16 +17,14 @@
 #include <iterator>
 #include <string>
 
+#include "hppm/common/tuning.hpp"
 #include "prepared_map_data.hpp"
 #include "strategies.hpp"
 #include "strategy_aux.hpp"
 #include "spatial_grid.hpp"
 #include "strategy_legs.hpp"
-#include "strategy_tuning.hpp"
 
 namespace hppm::common::detail {
-
-namespace st = strategy_tuning;
 
 PlanResult planPaper(const PreparedMap& map, const PlanRequest& request,
                      const StopCondition& stop, TaskExecutor& executor) {
@@ -38,8 +36,8 @@ PlanResult planPaper(const PreparedMap& map, const PlanRequest& request,
   const CircleIndex index = map.data().strategyIndex();
 
   const int seeds = std::clamp(
-      static_cast<int>(std::ceil(distance(a, b) / (st::kPaperSeedSpacing * L))) - 1,
-      st::kPaperMinAux, st::kPaperMaxAux);
+      static_cast<int>(std::ceil(distance(a, b) / (tuning::kPaperSeedSpacing * L))) - 1,
+      tuning::kPaperMinAux, tuning::kPaperMaxAux);
   Polyline waypoints{a};
   for (const AuxPoint& ap : auxPointsNewton(index, a, b, seeds)) waypoints.push_back(ap.p);
   waypoints.push_back(b);
@@ -47,7 +45,7 @@ PlanResult planPaper(const PreparedMap& map, const PlanRequest& request,
   // Segments in path order. A segment whose variants all fail is split at a new auxiliary
   // point (N-R on FS/DT of that segment, seeded at its midpoint) and its halves are traced
   // in the next round, at most kPaperMaxSubdivision times.
-  constexpr std::size_t kVariants = std::size(st::kPaperVariants);
+  constexpr std::size_t kVariants = std::size(tuning::kPaperVariants);
   struct Segment {
     Vec2 a, b;
     int depth = 0;
@@ -76,12 +74,12 @@ PlanResult planPaper(const PreparedMap& map, const PlanRequest& request,
         LegTask t;
         t.a = segs[k].a;
         t.b = segs[k].b;
-        const st::PaperVariant& var = st::kPaperVariants[v];
-        const double margin = var.margin_factor * distance(t.a, t.b) + st::kPaperMarginAbs * L;
+        const tuning::PaperVariant& var = tuning::kPaperVariants[v];
+        const double margin = var.margin_factor * distance(t.a, t.b) + tuning::kPaperMarginAbs * L;
         t.roi = segs[k].global ? space.bounds : legRegion(t.a, t.b, margin, space.bounds);
         t.repulsion_scale = var.repulsion_scale;
         t.max_steps = request.options.max_steps != 0 ? request.options.max_steps
-                                                     : st::kPaperLegMaxSteps;
+                                                     : tuning::kPaperLegMaxSteps;
         tasks.push_back(t);
       }
     }
@@ -115,7 +113,7 @@ PlanResult planPaper(const PreparedMap& map, const PlanRequest& request,
         continue;
       }
       std::vector<AuxPoint> mid;
-      if (!stopped && sg.depth < st::kPaperMaxSubdivision) {
+      if (!stopped && sg.depth < tuning::kPaperMaxSubdivision) {
         mid = auxPointsNewton(index, sg.a, sg.b, 1, 0.1);
       }
       if (!mid.empty()) {

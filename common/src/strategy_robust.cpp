@@ -22,6 +22,7 @@
 #include <functional>
 #include <string>
 
+#include "hppm/common/tuning.hpp"
 #include "prepared_map_data.hpp"
 #include "strategies.hpp"
 #include "strategy_aux.hpp"
@@ -29,17 +30,14 @@
 #include "strategy_grid.hpp"
 #include "strategy_legs.hpp"
 #include "strategy_shorten.hpp"
-#include "strategy_tuning.hpp"
 
 namespace hppm::common::detail {
-
-namespace st = strategy_tuning;
 
 namespace {
 
 int baseResolution(const ConfigSpace& space) {
   const double L = std::max(space.bounds.width(), space.bounds.height());
-  if (space.circles.empty()) return st::kMinRoadmapCells;
+  if (space.circles.empty()) return tuning::kMinRoadmapCells;
   std::vector<double> r;
   r.reserve(space.circles.size());
   for (const Circle& c : space.circles) r.push_back(c.r);
@@ -48,10 +46,10 @@ int baseResolution(const ConfigSpace& space) {
   // Sparse maps: gaps are about the mean spacing, far wider than the circles themselves.
   const double spacing = std::sqrt(space.bounds.width() * space.bounds.height() /
                                    static_cast<double>(space.circles.size()));
-  const double feature = std::max(median, st::kSpacingFraction * spacing);
-  const double cells = L / (st::kCellsPerMedianRadius * feature);
-  int n = st::kMinRoadmapCells;
-  while (n < st::kMaxRoadmapCells && n * std::sqrt(2.0) < cells) n *= 2;
+  const double feature = std::max(median, tuning::kSpacingFraction * spacing);
+  const double cells = L / (tuning::kCellsPerMedianRadius * feature);
+  int n = tuning::kMinRoadmapCells;
+  while (n < tuning::kMaxRoadmapCells && n * std::sqrt(2.0) < cells) n *= 2;
   return n;
 }
 
@@ -102,7 +100,7 @@ PlanResult planRobust(const PreparedMap& map, const PlanRequest& request,
   };
   const int base = mapBaseResolution(map, &baseResolution);
   bool base_proof_done = false;
-  for (int level = base; level <= 2 * base && level <= st::kProofFirstCells; level *= 2) {
+  for (int level = base; level <= 2 * base && level <= tuning::kProofFirstCells; level *= 2) {
     const auto grid = mapFreeSpaceGrid(map, level);
     if (SeparationProof proof = proveSeparated(*grid, space, index, a, b); proof.separated) {
       return proved(proof);
@@ -116,9 +114,9 @@ PlanResult planRobust(const PreparedMap& map, const PlanRequest& request,
     StatusCode stop_code = StatusCode::Ok;
   };
   std::vector<Attempt> attempts;
-  if (base / 2 >= st::kMinAlternativeCells) attempts.push_back({base / 2, {}, {}, {}});
+  if (base / 2 >= tuning::kMinAlternativeCells) attempts.push_back({base / 2, {}, {}, {}});
   attempts.push_back({base, {}, {}, {}});
-  if (base * 2 <= st::kMaxAlternativeCells) attempts.push_back({base * 2, {}, {}, {}});
+  if (base * 2 <= tuning::kMaxAlternativeCells) attempts.push_back({base * 2, {}, {}, {}});
   {
     std::vector<std::function<void()>> jobs;
     for (Attempt& at : attempts) {
@@ -166,7 +164,7 @@ PlanResult planRobust(const PreparedMap& map, const PlanRequest& request,
       }
       const auto grid_ptr = mapFreeSpaceGrid(map, level);
       const FreeSpaceGrid& grid = *grid_ptr;
-      if (level <= st::kProofFirstCells) {
+      if (level <= tuning::kProofFirstCells) {
         if (SeparationProof proof = proveSeparated(grid, space, index, a, b); proof.separated) {
           return proved(proof);
         }
@@ -182,12 +180,12 @@ PlanResult planRobust(const PreparedMap& map, const PlanRequest& request,
         best = &refined;
         break;
       }
-      if (level > st::kProofFirstCells) {
+      if (level > tuning::kProofFirstCells) {
         if (SeparationProof proof = proveSeparated(grid, space, index, a, b); proof.separated) {
           return proved(proof);
         }
       }
-      if (level >= st::kMaxRoadmapCells) {
+      if (level >= tuning::kMaxRoadmapCells) {
         res.status = StatusCode::Failed;
         res.message = "robust: undecided at the finest resolution (" + std::to_string(level) +
                       " cells per side): no roadmap path through the free cells and no "
@@ -212,9 +210,9 @@ PlanResult planRobust(const PreparedMap& map, const PlanRequest& request,
   {
     const double area = std::max(space.bounds.width() * space.bounds.height(), 1e-300);
     const double density = static_cast<double>(space.circles.size()) / area;
-    const double side = density > 0.0 ? std::sqrt(st::kLegTargetObstacles / density) : L;
-    const double leg_len = std::clamp(side / (1.0 + 2.0 * st::kLegMarginFactor),
-                                      st::kRobustMinLegLength * L, st::kRobustMaxLegLength * L);
+    const double side = density > 0.0 ? std::sqrt(tuning::kLegTargetObstacles / density) : L;
+    const double leg_len = std::clamp(side / (1.0 + 2.0 * tuning::kLegMarginFactor),
+                                      tuning::kRobustMinLegLength * L, tuning::kRobustMaxLegLength * L);
     std::size_t i = 0;
     double acc = 0.0;
     for (std::size_t k = 1; k < rm.size(); ++k) {
@@ -234,10 +232,10 @@ PlanResult planRobust(const PreparedMap& map, const PlanRequest& request,
       LegTask t;
       t.a = rm[pc.i];
       t.b = rm[pc.j];
-      const double margin = st::kLegMarginFactor * distance(t.a, t.b) + st::kLegMarginAbs * L;
+      const double margin = tuning::kLegMarginFactor * distance(t.a, t.b) + tuning::kLegMarginAbs * L;
       t.roi = legRegion(t.a, t.b, margin, space.bounds);
       t.max_steps = request.options.max_steps != 0 ? request.options.max_steps
-                                                   : st::kRobustLegMaxSteps;
+                                                   : tuning::kRobustLegMaxSteps;
       tasks.push_back(t);
     }
     const std::vector<LegOutcome> legs =
@@ -253,7 +251,7 @@ PlanResult planRobust(const PreparedMap& map, const PlanRequest& request,
         pieces.emplace_back(pc.i, o.track.points);
         continue;
       }
-      if (!stopped && pc.depth < st::kRobustMaxSubdivision && pc.j - pc.i >= 2) {
+      if (!stopped && pc.depth < tuning::kRobustMaxSubdivision && pc.j - pc.i >= 2) {
         const std::size_t mid = pc.i + (pc.j - pc.i) / 2;
         next.push_back({pc.i, mid, pc.depth + 1});
         next.push_back({mid, pc.j, pc.depth + 1});
