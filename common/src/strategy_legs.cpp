@@ -28,9 +28,12 @@ LegOutcome runOne(const PreparedMap& map, const CircleIndex& index, const LegTas
   const Vec2 an = d.toNormalised(task.a), bn = d.toNormalised(task.b);
   Bounds roi_n{d.toNormalised(task.roi.min), d.toNormalised(task.roi.max)};
   const RepulsionOverrides overrides{options.obstacle_repulsion, options.wall_repulsion};
-  std::vector<double> p = obstacleRepulsions(local, an, bn, overrides);
+  // The leg field of makeLegField (clusters touching the region's edge take the sign of the
+  // wall they touch; walls split where the line AB crosses them), with the variant's factor
+  // on the obstacle repulsions.
+  std::vector<double> p = obstacleRepulsions(local, an, bn, overrides, &roi_n);
   for (double& v : p) v *= task.repulsion_scale;
-  const auto walls = confiningWalls(roi_n, wallRepulsions(roi_n, an, bn, overrides));
+  const std::vector<SuperellipseWall> walls = legWalls(roi_n, an, bn, overrides);
   const ObstacleField field(local, p, walls);
 
   TrackOptions topt;

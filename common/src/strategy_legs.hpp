@@ -3,9 +3,11 @@
 /// HPPM legs on local confined maps, run in parallel (private to the strategies).
 ///
 /// One task per (leg, variant): the local map holds exactly the circles meeting the leg's
-/// region of interest, closed by the four superellipse walls of eqs. 15-16 just outside it
-/// (confiningWalls), with the repulsion rule's p_i (repulsion.hpp) scaled by the variant's
-/// factor; the tracker also keeps every point inside the region. Each task writes only its
+/// region of interest, closed by the superellipse walls of eqs. 15-16 just outside it
+/// (legWalls: a side the line AB crosses is split and signed by side), with the repulsion
+/// rule's p_i (repulsion.hpp, wall-touching clusters signed like their wall) scaled by the
+/// variant's factor: makeLegField's field when the factor is 1. The tracker also keeps every
+/// point inside the region. Each task writes only its
 /// own slot, so the outcome does not depend on the executor's concurrency.
 
 #include <cstdint>
