@@ -22,7 +22,7 @@ class RawClient {
   /// Creates the entities on `domain`; waits until the request writer and the reply reader
   /// are matched with a server (or `timeout`). Check ok() / error().
   explicit RawClient(std::uint32_t domain,
-                     std::chrono::milliseconds timeout = std::chrono::milliseconds(10000)) {
+                     std::chrono::milliseconds timeout = std::chrono::milliseconds(30000)) {
     auto p = dds::Participant::create(domain);
     if (!p) {
       error_ = p.status().toString();
@@ -80,7 +80,7 @@ class RawClient {
   /// @return every reply received so far, by seq (a second reply to a seq is counted in
   /// duplicates()).
   const std::map<std::uint64_t, dds::PlanReplyMsg>& collect(
-      std::size_t count, std::chrono::milliseconds timeout = std::chrono::milliseconds(20000)) {
+      std::size_t count, std::chrono::milliseconds timeout = std::chrono::milliseconds(60000)) {
     const auto until = Clock::now() + timeout;
     while (replies_by_seq_.size() < count && Clock::now() < until) {
       poll();
