@@ -14,8 +14,10 @@
 //    parallel; a failed leg is split at its middle roadmap vertex and retried; as a last
 //    resort its roadmap sub-polyline (exactly free lattice edges) is used, which the submap
 //    statistics and failed_tracks report.
-// 4. The assembled path is shortened; the shorter of it and the corridor is returned after an
-//    exact check of every segment (plan() runs the independent validator last).
+// 4. The assembled HPPM path is shortened (shortcut + vertex relaxation, exact checks) and
+//    returned; the roadmap corridor stands in only for failed legs (step 3) or when the
+//    assembly fails the exact check, both reported in failed_tracks (plan() runs the
+//    independent validator last).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -277,11 +279,22 @@ PlanResult planRobust(const PreparedMap& map, const PlanRequest& request,
     assembled.insert(assembled.end(), curve.begin() + 1, curve.end());
   }
 
-  // 4. Final shortening; keep the shorter of it and the corridor (both exactly free).
+  // 4. The path is the HPPM assembly, shortened (shortcut + vertex relaxation, every change
+  //    checked exactly). The corridor never replaces it for being shorter: it is used only
+  //    where legs failed (above, reported in failed_tracks) or, below, when neither the
+  //    shortened nor the raw assembly passes the exact check, which failed_tracks records.
   Polyline final_path = shortenPath(assembled, index, stop);
-  if (!exactlyFree(index, final_path) ||
-      polylineLength(final_path) > polylineLength(corridor)) {
-    final_path = corridor;
+  if (!exactlyFree(index, final_path)) {
+    res.failed_tracks.push_back({final_path, StatusCode::InvalidPath,
+                                 "shortened HPPM assembly failed the exact segment check; the "
+                                 "unshortened assembly is used"});
+    final_path = assembled;
+    if (!exactlyFree(index, final_path)) {
+      res.failed_tracks.push_back({final_path, StatusCode::InvalidPath,
+                                   "HPPM assembly failed the exact segment check; the "
+                                   "shortened roadmap corridor is used instead"});
+      final_path = corridor;
+    }
   }
   final_path.front() = a;
   final_path.back() = b;
