@@ -9,6 +9,8 @@
 #include <fstream>
 #include <map>
 #include <numbers>
+#include <random>
+#include <thread>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -17,6 +19,7 @@
 #include "hppm/common/path_validator.hpp"
 #include "hppm/common/planner.hpp"
 #include "hppm/common/worker_pool.hpp"
+#include "prepared_map_data.hpp"
 #include "strategy_aux.hpp"
 #include "spatial_grid.hpp"
 #include "strategy_grid.hpp"
@@ -120,6 +123,68 @@ TEST(RobustStrategy, NoSolvableQueryIsAnsweredNoPath) {
     EXPECT_NE(r.status, StatusCode::NoPath) << "query " << q << ": " << r.message;
     EXPECT_EQ(r.status, StatusCode::Ok) << "query " << q << ": " << r.message;
   }
+}
+
+// The map's one circle index (PreparedMap's grid, viewed with the strategies' clearance)
+// answers exactly like a brute-force scan over every grown circle, with and without the
+// clearance, on random points and segments of all lengths.
+TEST(CircleIndex, MapViewAgreesWithBruteForceWithAndWithoutClearance) {
+  const Family& f = family("paper-2000-s1");
+  const detail::PreparedMapData& d = f.map->data();
+  const detail::CircleIndex view = d.strategyIndex();
+  const ConfigSpace& space = f.map->space();
+  ASSERT_GT(view.clearance(), 0.0);
+  auto bruteSegment = [&](Vec2 a, Vec2 b, double cl) {
+    for (const Circle& c : space.circles) {
+      const double r = c.r + cl;
+      if (detail::segmentDistanceSquared(a, b, {c.x, c.y}) <= r * r) return false;
+    }
+    return true;
+  };
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> ux(space.bounds.min.x, space.bounds.max.x);
+  std::uniform_real_distribution<double> uy(space.bounds.min.y, space.bounds.max.y);
+  std::uniform_real_distribution<double> len(0.0, 0.05);
+  int hits = 0;
+  for (int k = 0; k < 4000; ++k) {
+    const Vec2 a{ux(rng), uy(rng)};
+    Vec2 b = k % 2 == 0 ? Vec2{ux(rng), uy(rng)} : Vec2{a.x + len(rng), a.y - len(rng)};
+    b = {std::clamp(b.x, space.bounds.min.x, space.bounds.max.x),
+         std::clamp(b.y, space.bounds.min.y, space.bounds.max.y)};
+    const bool free0 = bruteSegment(a, b, 0.0);
+    ASSERT_EQ(d.grid.segmentFree(a, b), free0) << k;
+    ASSERT_EQ(d.grid.firstHitBySegment(a, b) < 0, free0) << k;
+    ASSERT_EQ(view.segmentFree(a, b), bruteSegment(a, b, view.clearance())) << k;
+    ASSERT_EQ(view.pointFree(a), bruteSegment(a, a, view.clearance())) << k;
+    ASSERT_EQ(f.map->isFree(a), bruteSegment(a, a, 0.0)) << k;
+    hits += free0 ? 0 : 1;
+  }
+  EXPECT_GT(hits, 100);   // both outcomes exercised
+  EXPECT_LT(hits, 3900);
+  // A point just inside the clearance band of a circle: free for the validator's grid, not
+  // for the strategies' view.
+  const Circle& c = space.circles.front();
+  const Vec2 p{c.x + c.r + 0.5 * view.clearance(), c.y};
+  if (space.bounds.contains(p) && bruteSegment(p, p, 0.0)) {
+    EXPECT_TRUE(d.grid.pointFree(p));
+    EXPECT_FALSE(view.pointFree(p));
+  }
+}
+
+// The robust strategy's free-space grids are built once per map and resolution and shared
+// by concurrent queries.
+TEST(FreeSpaceGrid, BuiltOncePerMapAndResolution) {
+  const Family& f = family("paper-200-s1");
+  std::shared_ptr<const detail::FreeSpaceGrid> g1, g2;
+  std::thread t1([&] { g1 = detail::mapFreeSpaceGrid(*f.map, 64); });
+  std::thread t2([&] { g2 = detail::mapFreeSpaceGrid(*f.map, 64); });
+  t1.join();
+  t2.join();
+  ASSERT_NE(g1, nullptr);
+  EXPECT_EQ(g1.get(), g2.get());
+  EXPECT_EQ(detail::mapFreeSpaceGrid(*f.map, 64).get(), g1.get());
+  EXPECT_NE(detail::mapFreeSpaceGrid(*f.map, 128).get(), g1.get());
+  EXPECT_EQ(g1->nx(), 64);
 }
 
 TEST(FreeSpaceGrid, OverApproximationNeverSeparatesConnectedPoints) {
