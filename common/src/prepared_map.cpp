@@ -12,8 +12,8 @@ Result<std::shared_ptr<const PreparedMap>> PreparedMap::build(Map map) {
   if (Status s = validateMap(map); !s) return s;
   ConfigSpace space = toConfigSpace(map);
   const double longer = std::max(space.bounds.width(), space.bounds.height());
-  auto data = std::make_unique<detail::PreparedMapData>(
-      space.circles, tuning::kStrategyClearance * longer);
+  auto data =
+      std::make_unique<detail::PreparedMapData>(space.circles, tuning::kStrategyClearance * longer);
   data->free_space_grids = detail::makeFreeSpaceGridCache();
   data->origin = space.bounds.min;
   data->scale = longer;

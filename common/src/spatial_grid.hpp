@@ -43,8 +43,10 @@ class CircleGrid {
   template <typename F>
   void forEachInBox(const Bounds& box, F&& f) const {
     if (x_.empty()) return;
-    const double fx0 = (box.min.x - origin_x_) * inv_cell_, fx1 = (box.max.x - origin_x_) * inv_cell_;
-    const double fy0 = (box.min.y - origin_y_) * inv_cell_, fy1 = (box.max.y - origin_y_) * inv_cell_;
+    const double fx0 = (box.min.x - origin_x_) * inv_cell_,
+                 fx1 = (box.max.x - origin_x_) * inv_cell_;
+    const double fy0 = (box.min.y - origin_y_) * inv_cell_,
+                 fy1 = (box.max.y - origin_y_) * inv_cell_;
     if (!(fx1 >= -kEdgeMargin && fy1 >= -kEdgeMargin && fx0 <= nx_ + kEdgeMargin &&
           fy0 <= ny_ + kEdgeMargin)) {
       return;
