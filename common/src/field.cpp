@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <utility>
 
 #include "hppm/common/tuning.hpp"
 #include "spatial_grid.hpp"
@@ -186,13 +187,22 @@ ObstacleField::ObstacleField(std::span<const Circle> circles, std::span<const do
   build();
 }
 
+ObstacleField::ObstacleField(std::span<const Circle> circles, std::span<const double> repulsion,
+                             std::span<const SuperellipseWall> walls,
+                             std::shared_ptr<const detail::CircleGrid> circle_grid)
+    : circles_(circles.begin(), circles.end()), walls_(walls.begin(), walls.end()) {
+  p_.assign(repulsion.begin(), repulsion.end());
+  p_.resize(circles_.size(), 0.0);
+  build(std::move(circle_grid));
+}
+
 ObstacleField::~ObstacleField() = default;
 ObstacleField::ObstacleField(const ObstacleField&) = default;
 ObstacleField& ObstacleField::operator=(const ObstacleField&) = default;
 ObstacleField::ObstacleField(ObstacleField&&) noexcept = default;
 ObstacleField& ObstacleField::operator=(ObstacleField&&) noexcept = default;
 
-void ObstacleField::build() {
+void ObstacleField::build(std::shared_ptr<const detail::CircleGrid> circle_grid) {
   const std::size_t n = circles_.size();
   const std::size_t padded = (n + kLanes - 1) / kLanes * kLanes;
   cx_.assign(padded, kFarAway);
@@ -225,7 +235,11 @@ void ObstacleField::build() {
   } else {
     extent_ = Bounds{{min_x, min_y}, {max_x, max_y}};
   }
-  grid_ = n > 0 ? std::make_shared<const detail::CircleGrid>(circles_) : nullptr;
+  if (circle_grid != nullptr && circle_grid->size() == n) {
+    grid_ = std::move(circle_grid);
+  } else {
+    grid_ = n > 0 ? std::make_shared<const detail::CircleGrid>(circles_) : nullptr;
+  }
 }
 
 FieldSample ObstacleField::evaluate(double x, double y) const noexcept {

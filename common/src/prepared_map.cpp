@@ -23,6 +23,9 @@ Result<std::shared_ptr<const PreparedMap>> PreparedMap::build(Map map) {
     const Vec2 u = data->toNormalised({c.x, c.y});
     data->norm_circles.push_back({u.x, u.y, c.r / data->scale});
   }
+  if (!data->norm_circles.empty()) {
+    data->norm_grid = std::make_shared<const detail::CircleGrid>(data->norm_circles);
+  }
   data->map = std::move(map);
   data->space = std::move(space);
   return std::shared_ptr<const PreparedMap>(new PreparedMap(std::move(data)));

@@ -32,6 +32,9 @@ struct PreparedMapData {
   /// Over space.circles (map frame), padded by strategy_clearance: exact queries with
   /// clearance 0 (validator, isFree) or strategy_clearance (strategies).
   CircleGrid grid;
+  /// Over norm_circles (normalised frame, no pad): the segment test of every field built on
+  /// the whole map (the direct strategy, whole-map legs), shared instead of rebuilt per query.
+  std::shared_ptr<const CircleGrid> norm_grid;
   /// Free-space grids of the robust strategy, built on first use per resolution.
   std::shared_ptr<FreeSpaceGridCache> free_space_grids;
 

@@ -38,6 +38,7 @@
 #include <limits>
 #include <numeric>
 #include <unordered_map>
+#include <utility>
 
 #include "hppm/common/tuning.hpp"
 
@@ -274,11 +275,12 @@ std::vector<SuperellipseWall> legWalls(const Bounds& rect, Vec2 a, Vec2 b,
 }
 
 ObstacleField makeLegField(std::span<const Circle> circles, const Bounds* confine, Vec2 a, Vec2 b,
-                           const RepulsionOverrides& overrides) {
+                           const RepulsionOverrides& overrides,
+                           std::shared_ptr<const CircleGrid> circle_grid) {
   const std::vector<double> p = obstacleRepulsions(circles, a, b, overrides, confine);
-  if (confine == nullptr) return ObstacleField(circles, p);
+  if (confine == nullptr) return ObstacleField(circles, p, {}, std::move(circle_grid));
   const std::vector<SuperellipseWall> walls = legWalls(*confine, a, b, overrides);
-  return ObstacleField(circles, p, walls);
+  return ObstacleField(circles, p, walls, std::move(circle_grid));
 }
 
 }  // namespace hppm::common::detail

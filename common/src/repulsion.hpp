@@ -4,6 +4,7 @@
 
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <vector>
 
@@ -48,7 +49,9 @@ std::vector<SuperellipseWall> legWalls(const Bounds& rect, Vec2 a, Vec2 b,
 
 /// The field of one leg (prefer this to assembling one by hand): the given circles with the rule's
 /// repulsions, confined by four walls around `confine` when it is given.
+/// `circle_grid`: a grid over exactly `circles` to share (the prepared map's), or nullptr.
 ObstacleField makeLegField(std::span<const Circle> circles, const Bounds* confine, Vec2 a, Vec2 b,
-                           const RepulsionOverrides& overrides);
+                           const RepulsionOverrides& overrides,
+                           std::shared_ptr<const CircleGrid> circle_grid = nullptr);
 
 }  // namespace hppm::common::detail

@@ -15,7 +15,11 @@ TrackResult traceLeg(const PreparedMap& map, Vec2 a, Vec2 b, std::span<const Cir
   const Vec2 an = d.toNormalised(a);
   const Vec2 bn = d.toNormalised(b);
   const RepulsionOverrides overrides{options.obstacle_repulsion, options.wall_repulsion};
-  const ObstacleField field = makeLegField(norm_circles, &confine, an, bn, overrides);
+  // The whole map's circles: share the prepared map's grid for the chord test.
+  const bool whole_map =
+      norm_circles.data() == d.norm_circles.data() && norm_circles.size() == d.norm_circles.size();
+  const ObstacleField field = makeLegField(norm_circles, &confine, an, bn, overrides,
+                                           whole_map ? d.norm_grid : nullptr);
   TrackOptions topt;
   topt.max_steps = options.max_steps;
   topt.initial_step = options.initial_step;

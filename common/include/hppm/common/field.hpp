@@ -64,6 +64,12 @@ class ObstacleField {
   /// `circles[i]` gets repulsion `repulsion[i]` (sizes must match; circles with r > 0).
   ObstacleField(std::span<const Circle> circles, std::span<const double> repulsion,
                 std::span<const SuperellipseWall> walls = {});
+  /// As above, with segmentFree() answered by `circle_grid`, a grid built over exactly
+  /// `circles` (same order; e.g. the prepared map's, shared by every query) instead of a
+  /// grid of its own. nullptr: builds its own.
+  ObstacleField(std::span<const Circle> circles, std::span<const double> repulsion,
+                std::span<const SuperellipseWall> walls,
+                std::shared_ptr<const detail::CircleGrid> circle_grid);
   ~ObstacleField();
   ObstacleField(const ObstacleField&);
   ObstacleField& operator=(const ObstacleField&);
@@ -91,7 +97,7 @@ class ObstacleField {
   const Bounds& extent() const noexcept { return extent_; }
 
  private:
-  void build();
+  void build(std::shared_ptr<const detail::CircleGrid> circle_grid = nullptr);
 
   std::vector<Circle> circles_;
   std::vector<SuperellipseWall> walls_;
