@@ -31,7 +31,6 @@ elseif(HPPM_SANITIZE STREQUAL "thread")
 endif()
 
 find_package(Threads REQUIRED)
-find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(CycloneDDS REQUIRED)

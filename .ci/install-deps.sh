@@ -5,7 +5,7 @@
 set -euo pipefail
 
 build_pkgs=(cmake make g++ pkg-config git
-            libeigen3-dev nlohmann-json3-dev libspdlog-dev
+            nlohmann-json3-dev libspdlog-dev
             cyclonedds-dev cyclonedds-tools
             libgtest-dev libgmock-dev libbenchmark-dev libompl-dev librsvg2-bin)
 runtime_pkgs=(libddsc0debian libspdlog1.10 libfmt9)

@@ -42,17 +42,9 @@ PlanResult dispatch(const PreparedMap& map, const PlanRequest& request, const St
                     TaskExecutor& executor) {
   switch (request.options.strategy) {
     case Strategy::Paper:
-#ifdef HPPM_HAVE_PAPER_STRATEGY
       return detail::planPaper(map, request, stop, executor);
-#else
-      break;
-#endif
     case Strategy::Robust:
-#ifdef HPPM_HAVE_ROBUST_STRATEGY
       return detail::planRobust(map, request, stop, executor);
-#else
-      break;
-#endif
     case Strategy::Direct:
       break;
   }

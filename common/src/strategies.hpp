@@ -2,13 +2,8 @@
 // Strategy entry points behind plan() (private). plan() validates the request, then calls
 // exactly one of these, then validates the returned path (validatePath) before returning Ok,
 // and sets time_ms. A strategy fills status, message, path (map frame, exact endpoints),
-// steps, submaps and failed_tracks.
-//
-// STRATEGY engineer: define planPaper / planRobust in your strategy_*.cpp and, in
-// sources_strategy.cmake, add
-//   set_property(SOURCE src/planner.cpp APPEND PROPERTY COMPILE_DEFINITIONS
-//                HPPM_HAVE_PAPER_STRATEGY HPPM_HAVE_ROBUST_STRATEGY)
-// Until then plan() falls back to planDirect for Paper and Robust.
+// steps, submaps and failed_tracks. planDirect: strategy_direct.cpp; planPaper:
+// strategy_paper.cpp; planRobust: strategy_robust.cpp.
 
 #include <span>
 

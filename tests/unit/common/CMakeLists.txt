@@ -1,5 +1,22 @@
-# Core unit tests, one executable per area (each area's list in its own file while the core
-# is built in parallel).
-include(${CMAKE_CURRENT_SOURCE_DIR}/tests_model.cmake OPTIONAL)
-include(${CMAKE_CURRENT_SOURCE_DIR}/tests_numerics.cmake OPTIONAL)
-include(${CMAKE_CURRENT_SOURCE_DIR}/tests_strategy.cmake OPTIONAL)
+# Core unit tests (label unit), one executable per area. test_numerics and test_strategy
+# reach into common/src for the private headers they test.
+hppm_add_test(NAME test_model LABEL unit
+  SOURCES
+    test_status.cpp
+    test_map.cpp
+    test_map_io.cpp
+    test_worker_pool.cpp
+    test_svg.cpp
+  LIBS hppm::common nlohmann_json::nlohmann_json)
+hppm_add_test(NAME test_numerics LABEL unit
+  SOURCES
+    test_field.cpp
+    test_tracker.cpp
+    test_planner.cpp
+    test_property.cpp
+  LIBS hppm::common)
+target_include_directories(test_numerics PRIVATE ${PROJECT_SOURCE_DIR}/common/src)
+hppm_add_test(NAME test_strategy LABEL unit
+  SOURCES test_strategy.cpp
+  LIBS hppm::common nlohmann_json::nlohmann_json)
+target_include_directories(test_strategy PRIVATE ${PROJECT_SOURCE_DIR}/common/src)
