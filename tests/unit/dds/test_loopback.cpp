@@ -15,7 +15,8 @@ using hppm::common::StatusCode;
 
 namespace {
 
-constexpr std::uint32_t kDomain = 41;
+// Each test its own DDS domain (ctest runs them in parallel): kDomainBase + test index.
+constexpr std::uint32_t kDomainBase = 41;
 
 template <typename T>
 T must(hppm::common::Result<T> r) {
@@ -63,8 +64,8 @@ PlanReplyMsg reply(const ClientId& id, std::uint64_t seq) {
 }  // namespace
 
 TEST(Loopback, RequestArrivesIntactAndIdsAreGuids) {
-  Participant server = must(Participant::create(kDomain));
-  Participant client = must(Participant::create(kDomain));
+  Participant server = must(Participant::create(kDomainBase + 0));
+  Participant client = must(Participant::create(kDomainBase + 0));
   auto reader = must(Reader<PlanRequestMsg>::create(server));
   auto writer = must(Writer<PlanRequestMsg>::create(client));
   auto ws = must(WaitSet::create(server));
@@ -93,7 +94,7 @@ TEST(Loopback, RequestArrivesIntactAndIdsAreGuids) {
 }
 
 TEST(Loopback, InvalidSampleIsDeliveredWithStatusAndKey) {
-  Participant p = must(Participant::create(kDomain));
+  Participant p = must(Participant::create(kDomainBase + 1));
   auto reader = must(Reader<PlanRequestMsg>::create(p));
   auto writer = must(Writer<PlanRequestMsg>::create(p));
   auto ws = must(WaitSet::create(p));
@@ -113,8 +114,8 @@ TEST(Loopback, InvalidSampleIsDeliveredWithStatusAndKey) {
 }
 
 TEST(Loopback, ContentFilterRoutesRepliesToTheirClient) {
-  Participant server = must(Participant::create(kDomain));
-  Participant client = must(Participant::create(kDomain));
+  Participant server = must(Participant::create(kDomainBase + 2));
+  Participant client = must(Participant::create(kDomainBase + 2));
   ClientId a = randomId();
   ClientId b = randomId();
   ASSERT_NE(a, b);
@@ -145,8 +146,8 @@ TEST(Loopback, ReplyInstancesDoNotAccumulate) {
   // Every reply is its own instance (key client_id+seq); the writer unregisters it after
   // writing, and taking the data frees it on the reader: after a long loop neither side
   // still knows the old instances.
-  Participant server = must(Participant::create(kDomain));
-  Participant client = must(Participant::create(kDomain));
+  Participant server = must(Participant::create(kDomainBase + 3));
+  Participant client = must(Participant::create(kDomainBase + 3));
   const ClientId me = randomId();
   auto writer = must(Writer<PlanReplyMsg>::create(server));
   auto reader = must(Reader<PlanReplyMsg>::create(client, {Limits{}, me}));
@@ -177,7 +178,7 @@ TEST(Loopback, ReplyInstancesDoNotAccumulate) {
 }
 
 TEST(Loopback, TransientLocalStatusReachesLateReaderAndLivelinessIsReported) {
-  Participant server = must(Participant::create(kDomain));
+  Participant server = must(Participant::create(kDomainBase + 4));
   auto writer = must(Writer<ServerStatusMsg>::create(server));
   ServerStatusMsg st;
   st.server_id = "srv";
@@ -185,7 +186,7 @@ TEST(Loopback, TransientLocalStatusReachesLateReaderAndLivelinessIsReported) {
   st.workers = 2;
   ASSERT_TRUE(writer.write(st).isOk());
 
-  Participant client = must(Participant::create(kDomain));
+  Participant client = must(Participant::create(kDomainBase + 4));
   auto reader = must(Reader<ServerStatusMsg>::create(client));
   auto ws = must(WaitSet::create(client));
   ASSERT_TRUE(ws.attach(reader, 1).isOk());
@@ -200,7 +201,7 @@ TEST(Loopback, TransientLocalStatusReachesLateReaderAndLivelinessIsReported) {
 }
 
 TEST(Loopback, GuardConditionWakesWaitSet) {
-  Participant p = must(Participant::create(kDomain));
+  Participant p = must(Participant::create(kDomainBase + 5));
   auto guard = must(GuardCondition::create(p));
   auto ws = must(WaitSet::create(p));
   ASSERT_TRUE(ws.attach(guard, 99).isOk());
