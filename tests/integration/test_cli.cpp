@@ -1,6 +1,7 @@
 // Runs the built `hppm` executable (path from CMake: HPPM_CLI_PATH) and checks its
 // contract: exit codes, map-v1 JSON lines in query order, SVG output, error messages.
 #include <gtest/gtest.h>
+#include <unistd.h>
 #include <sys/wait.h>
 
 #include <cmath>
@@ -41,8 +42,10 @@ std::string quote(const std::string& s) {
 
 /// Runs `hppm ARGS...` through the shell with stderr captured to a file.
 CliRun hppm(const std::vector<std::string>& args) {
+  // ctest runs every test case in its own process, in parallel: the pid keeps the names apart.
   static int counter = 0;
-  const std::string err_file = ::testing::TempDir() + "hppm_stderr_" + std::to_string(++counter);
+  const std::string err_file = ::testing::TempDir() + "hppm_stderr_" +
+                               std::to_string(::getpid()) + "_" + std::to_string(++counter);
   std::string cmd = quote(HPPM_CLI_PATH);
   // Appended piecewise: GCC 12 warns falsely (-Wrestrict) on "literal" + std::string&&.
   for (const auto& a : args) {
@@ -72,7 +75,7 @@ std::vector<std::string> lines(const std::string& text) {
 }
 
 std::string writeTemp(const std::string& name, const std::string& text) {
-  const std::string path = ::testing::TempDir() + name;
+  const std::string path = ::testing::TempDir() + std::to_string(::getpid()) + "_" + name;
   std::ofstream(path, std::ios::binary) << text;
   return path;
 }
@@ -302,7 +305,7 @@ TEST(Cli, HumanReadableOutput) {
 }
 
 TEST(Cli, SvgWritten) {
-  const std::string svg = ::testing::TempDir() + "cli_batch.svg";
+  const std::string svg = ::testing::TempDir() + std::to_string(::getpid()) + "_cli_batch.svg";
   std::remove(svg.c_str());
   const CliRun r = hppm({"plan", "--local", "--map", kMaps + "paper-200-s1.map.json", "--queries",
                          kMaps + "paper-200-s1.queries.json", "--json", "--svg", svg});
