@@ -7,7 +7,8 @@ set -euo pipefail
 build_pkgs=(cmake make g++ pkg-config git
             nlohmann-json3-dev libspdlog-dev
             cyclonedds-dev cyclonedds-tools
-            libgtest-dev libgmock-dev libbenchmark-dev libompl-dev librsvg2-bin)
+            libgtest-dev libgmock-dev libbenchmark-dev libompl-dev librsvg2-bin
+            clang-format-14)
 runtime_pkgs=(libddsc0debian libspdlog1.10 libfmt9)
 
 if [[ "${HPPM_DEPS:-build}" == runtime ]]; then pkgs=("${runtime_pkgs[@]}"); else pkgs=("${build_pkgs[@]}"); fi

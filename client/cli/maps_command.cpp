@@ -119,8 +119,7 @@ int runMaps(const GlobalOptions& global, const std::vector<std::string>& argv) {
   auto map = client->getMap(operand, timeout);
   if (!map) {
     std::cerr << "hppm maps: error: " << map.status().message() << "\n";
-    return map.status().code() == common::StatusCode::UnknownMap ? kExitBadInput
-                                                                 : kExitUnavailable;
+    return map.status().code() == common::StatusCode::UnknownMap ? kExitBadInput : kExitUnavailable;
   }
   std::cout << common::serializeMap(map.value()) << "\n";
   return kExitOk;

@@ -3,8 +3,8 @@
 // identical to --local's for the same map and inputs (the core is deterministic).
 #include <algorithm>
 #include <future>
-#include <thread>
 #include <iostream>
+#include <thread>
 
 #include "exit_codes.hpp"
 #include "hppm/common/map_io.hpp"
@@ -23,8 +23,8 @@ int runRemotePlan(const GlobalOptions& global, const PlanArgs& args) {
       return kExitBadInput;
     }
     if (!set.value().map.empty() && set.value().map != args.map) {
-      std::cerr << "hppm plan: warning: " << args.queries_file << " is for map '"
-                << set.value().map << "', planning on '" << args.map << "'\n";
+      std::cerr << "hppm plan: warning: " << args.queries_file << " is for map '" << set.value().map
+                << "', planning on '" << args.map << "'\n";
     }
     queries = std::move(set.value().queries);
   } else {
@@ -66,7 +66,8 @@ int runRemotePlan(const GlobalOptions& global, const PlanArgs& args) {
   };
   std::vector<std::future<PlanResult>> futures;
   futures.reserve(queries.size());
-  for (std::size_t i = 0; i < queries.size() && i < window; ++i) futures.push_back(submit(queries[i]));
+  for (std::size_t i = 0; i < queries.size() && i < window; ++i)
+    futures.push_back(submit(queries[i]));
   std::vector<PlanResult> results;
   results.reserve(queries.size());
   bool server_gone = false;

@@ -12,9 +12,8 @@ std::chrono::milliseconds remoteTimeout(std::optional<double> seconds) {
 }
 
 std::optional<client::Client> connectToServer(const GlobalOptions& global,
-                                              std::chrono::milliseconds timeout,
-                                              const char* who, std::ostream& err,
-                                              int& exit_code) {
+                                              std::chrono::milliseconds timeout, const char* who,
+                                              std::ostream& err, int& exit_code) {
   client::ClientOptions options;
   options.domain_id = global.domain.value_or(0);
   options.default_timeout = timeout;

@@ -24,8 +24,7 @@ std::chrono::milliseconds remoteTimeout(std::optional<double> seconds);
 /// server. On failure prints "<who>: error: ..." to `err` and returns nullopt; `exit_code`
 /// is then kExitUnavailable (no server) or kExitInternal (DDS could not start).
 std::optional<client::Client> connectToServer(const GlobalOptions& global,
-                                              std::chrono::milliseconds timeout,
-                                              const char* who, std::ostream& err,
-                                              int& exit_code);
+                                              std::chrono::milliseconds timeout, const char* who,
+                                              std::ostream& err, int& exit_code);
 
 }  // namespace hppm::cli

@@ -30,7 +30,9 @@ PlanResult failure(StatusCode code, std::string message) {
   return r;
 }
 
-std::string ms(std::chrono::milliseconds t) { return std::to_string(t.count()) + " ms"; }
+std::string ms(std::chrono::milliseconds t) {
+  return std::to_string(t.count()) + " ms";
+}
 
 // Runs a user callback; user exceptions must not escape onto the receive thread.
 void deliver(const std::function<void(PlanResult)>& done, PlanResult result) noexcept {
@@ -233,8 +235,8 @@ struct Client::Impl {
       const bool was_alive = alive;
       // A status from another writer than the one we connected with: a new server process
       // (the old one may not even be detected dead yet).
-      const bool restarted =
-          was_alive && status && connected_publisher != 0 && status_publisher != connected_publisher;
+      const bool restarted = was_alive && status && connected_publisher != 0 &&
+                             status_publisher != connected_publisher;
       const bool now_alive = status.has_value() && writers_alive && matched;
       if (restarted) why = "server restarted before replying";
       if (was_alive && !now_alive) {
@@ -327,9 +329,9 @@ struct Client::Impl {
     p.timeout = timeout;
     p.done = std::move(done);
     if (q.map_id.empty() || q.map_id.size() > 128) {
-      deliver(p.done, failure(StatusCode::InvalidRequest,
-                              "map_id: must be 1 to 128 bytes (got " +
-                                  std::to_string(q.map_id.size()) + ")"));
+      deliver(p.done,
+              failure(StatusCode::InvalidRequest, "map_id: must be 1 to 128 bytes (got " +
+                                                      std::to_string(q.map_id.size()) + ")"));
       return;
     }
     bool send_now = false;
@@ -380,17 +382,17 @@ Result<Client> Client::create(ClientOptions options) {
   if (!guard) return guard.status();
   auto ws = dds::WaitSet::create(p);
   if (!ws) return ws.status();
-  for (Status s : {ws.value().attach(guard.value(), kWake),
-                   ws.value().attach(reply_reader.value(), kReplies),
-                   ws.value().attach(ack_reader.value(), kAcks),
-                   ws.value().attach(status_reader.value(), kStatus)}) {
+  for (Status s :
+       {ws.value().attach(guard.value(), kWake), ws.value().attach(reply_reader.value(), kReplies),
+        ws.value().attach(ack_reader.value(), kAcks),
+        ws.value().attach(status_reader.value(), kStatus)}) {
     if (!s) return s;
   }
   auto impl = std::make_unique<Impl>(
       options, std::move(participant).value(), std::move(request_writer).value(),
       std::move(upload_writer).value(), std::move(reply_reader).value(),
-      std::move(ack_reader).value(), std::move(status_reader).value(),
-      std::move(guard).value(), std::move(ws).value());
+      std::move(ack_reader).value(), std::move(status_reader).value(), std::move(guard).value(),
+      std::move(ws).value());
   Impl* raw = impl.get();
   impl->receiver = std::thread([raw] { raw->run(); });
   return Client(std::move(impl));
@@ -422,8 +424,7 @@ Result<std::uint32_t> Client::uploadMap(const common::Map& map) {
   return uploadMap(map, impl_->options.default_timeout);
 }
 
-Result<std::uint32_t> Client::uploadMap(const common::Map& map,
-                                        std::chrono::milliseconds timeout) {
+Result<std::uint32_t> Client::uploadMap(const common::Map& map, std::chrono::milliseconds timeout) {
   Impl& m = *impl_;
   const auto deadline = Clock::now() + timeout;
   if (!m.waitAlive(deadline)) {
@@ -450,8 +451,7 @@ Result<std::uint32_t> Client::uploadMap(const common::Map& map,
     return s;
   }
   std::unique_lock lock(m.mutex);
-  m.changed.wait_until(lock, deadline,
-                       [&] { return m.stopping || m.acks[msg.seq].has_value(); });
+  m.changed.wait_until(lock, deadline, [&] { return m.stopping || m.acks[msg.seq].has_value(); });
   std::optional<dds::MapUploadAckMsg> ack = std::move(m.acks[msg.seq]);
   m.acks.erase(msg.seq);
   lock.unlock();
@@ -466,7 +466,9 @@ Result<std::uint32_t> Client::uploadMap(const common::Map& map,
   return ack->version;
 }
 
-Result<std::vector<MapInfo>> Client::listMaps() { return listMaps(impl_->options.default_timeout); }
+Result<std::vector<MapInfo>> Client::listMaps() {
+  return listMaps(impl_->options.default_timeout);
+}
 
 Result<std::vector<MapInfo>> Client::listMaps(std::chrono::milliseconds timeout) {
   Impl& m = *impl_;
@@ -504,8 +506,8 @@ Result<std::vector<MapInfo>> Client::listMaps(std::chrono::milliseconds timeout)
     for (auto& e : m.registry_reader->take(1024)) {
       if (e.status) m.registry[e.msg.map.name] = std::move(e.msg);
     }
-    bool complete = fresh_status && m.registry_reader->matchedWriters() > 0 &&
-                    m.registry.size() >= expected;
+    bool complete =
+        fresh_status && m.registry_reader->matchedWriters() > 0 && m.registry.size() >= expected;
     {
       std::lock_guard lock(m.mutex);
       for (const auto& [name, version] : m.uploaded) {
@@ -527,8 +529,7 @@ Result<common::Map> Client::getMap(const std::string& map_id) {
   return getMap(map_id, impl_->options.default_timeout);
 }
 
-Result<common::Map> Client::getMap(const std::string& map_id,
-                                   std::chrono::milliseconds timeout) {
+Result<common::Map> Client::getMap(const std::string& map_id, std::chrono::milliseconds timeout) {
   auto listed = listMaps(timeout);
   if (!listed) return listed.status();
   std::lock_guard registry_lock(impl_->registry_mutex);
@@ -555,8 +556,7 @@ std::future<PlanResult> Client::planAsync(const PlanQuery& query,
                                           std::chrono::milliseconds timeout) {
   auto promise = std::make_shared<std::promise<PlanResult>>();
   std::future<PlanResult> future = promise->get_future();
-  impl_->submit(query, timeout,
-                [promise](PlanResult r) { promise->set_value(std::move(r)); });
+  impl_->submit(query, timeout, [promise](PlanResult r) { promise->set_value(std::move(r)); });
   return future;
 }
 
@@ -565,19 +565,23 @@ void Client::planAsync(const PlanQuery& query, std::chrono::milliseconds timeout
   impl_->submit(query, timeout, std::move(done));
 }
 
-Result<ServerInfo> Client::serverStatus() { return serverStatus(impl_->options.default_timeout); }
+Result<ServerInfo> Client::serverStatus() {
+  return serverStatus(impl_->options.default_timeout);
+}
 
 Result<ServerInfo> Client::serverStatus(std::chrono::milliseconds timeout) {
   if (!impl_->waitAlive(Clock::now() + timeout)) {
     return Status(StatusCode::Timeout, "no hppm server on DDS domain " +
-                                           std::to_string(impl_->options.domain_id) +
-                                           " within " + ms(timeout));
+                                           std::to_string(impl_->options.domain_id) + " within " +
+                                           ms(timeout));
   }
   std::lock_guard lock(impl_->mutex);
   if (!impl_->status) return Status(StatusCode::Internal, "server status missing");
   return toInfo(*impl_->status);
 }
 
-std::string Client::clientId() const { return dds::toHex(impl_->id); }
+std::string Client::clientId() const {
+  return dds::toHex(impl_->id);
+}
 
 }  // namespace hppm::client

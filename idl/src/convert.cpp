@@ -66,8 +66,7 @@ Status getString(const char (&src)[N], const char* field, std::string& out) {
   return {};
 }
 
-Status getMapId(const char (&src)[129], const Limits& limits, const char* field,
-                std::string& out) {
+Status getMapId(const char (&src)[129], const Limits& limits, const char* field, std::string& out) {
   if (Status s = getString(src, field, out); !s) return s;
   if (out.empty()) return invalid(field, "must not be empty");
   if (out.size() > limits.max_map_id_length) {
@@ -84,7 +83,9 @@ ClientId getId(const hppm_idl_ClientId& in) {
   return id;
 }
 
-void putId(hppm_idl_ClientId& out, const ClientId& id) { std::memcpy(out, id.data(), id.size()); }
+void putId(hppm_idl_ClientId& out, const ClientId& id) {
+  std::memcpy(out, id.data(), id.size());
+}
 
 Status getStatusCode(std::uint16_t raw, const char* field, StatusCode& out) {
   if (!isKnownStatusCode(raw)) return invalid(field, "unknown status code " + std::to_string(raw));
@@ -94,9 +95,15 @@ Status getStatusCode(std::uint16_t raw, const char* field, StatusCode& out) {
 
 Status getStrategy(std::uint8_t raw, const char* field, common::Strategy& out) {
   switch (raw) {
-    case hppm_idl_STRATEGY_DIRECT: out = common::Strategy::Direct; return {};
-    case hppm_idl_STRATEGY_PAPER: out = common::Strategy::Paper; return {};
-    case hppm_idl_STRATEGY_ROBUST: out = common::Strategy::Robust; return {};
+    case hppm_idl_STRATEGY_DIRECT:
+      out = common::Strategy::Direct;
+      return {};
+    case hppm_idl_STRATEGY_PAPER:
+      out = common::Strategy::Paper;
+      return {};
+    case hppm_idl_STRATEGY_ROBUST:
+      out = common::Strategy::Robust;
+      return {};
     default:
       return {StatusCode::InvalidOption,
               std::string(field) + ": unknown strategy code " + std::to_string(raw)};
@@ -182,8 +189,7 @@ Status toWire(const MapUploadAckMsg& msg, WireHolder<hppm_idl_MapUploadAck>& out
   return {};
 }
 
-Status fromWire(const hppm_idl_MapUploadAck& in, const Limits& /*limits*/,
-                MapUploadAckMsg& out) {
+Status fromWire(const hppm_idl_MapUploadAck& in, const Limits& /*limits*/, MapUploadAckMsg& out) {
   out.client_id = getId(in.client_id);
   out.seq = in.seq;
   out.version = in.version;
@@ -370,8 +376,7 @@ Status toWire(const ServerStatusMsg& msg, WireHolder<hppm_idl_ServerStatus>& out
   return {};
 }
 
-Status fromWire(const hppm_idl_ServerStatus& in, const Limits& /*limits*/,
-                ServerStatusMsg& out) {
+Status fromWire(const hppm_idl_ServerStatus& in, const Limits& /*limits*/, ServerStatusMsg& out) {
   if (Status s = getString(in.server_id, "server_id", out.server_id); !s) return s;
   if (Status s = getString(in.version, "version", out.version); !s) return s;
   if (Status s = finite(in.uptime_s, "uptime_s"); !s) return s;

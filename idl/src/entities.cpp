@@ -76,8 +76,7 @@ bool clientFilter(const void* sample, void* arg) noexcept {
   return std::memcmp(w->client_id, id->data(), id->size()) == 0;
 }
 
-dds_entity_t createTopic(const Participant& p, TopicKind kind,
-                         const dds_topic_descriptor_t* desc) {
+dds_entity_t createTopic(const Participant& p, TopicKind kind, const dds_topic_descriptor_t* desc) {
   const std::string name(topicName(kind));
   detail::QosPtr qos;
   detail::fillReaderQos(kind, qos.qos);
@@ -111,13 +110,14 @@ Participant& Participant::operator=(Participant&& other) noexcept {
   return *this;
 }
 
-Participant::~Participant() { deleteEntity(handle_); }
+Participant::~Participant() {
+  deleteEntity(handle_);
+}
 
 // ---- Reader -------------------------------------------------------------------------------
 
 template <typename M>
-common::Result<Reader<M>> Reader<M>::create(const Participant& participant,
-                                            ReaderOptions options) {
+common::Result<Reader<M>> Reader<M>::create(const Participant& participant, ReaderOptions options) {
   using T = Traits<M>;
   Reader r;
   r.limits_ = options.limits;
@@ -310,9 +310,13 @@ GuardCondition& GuardCondition::operator=(GuardCondition&& other) noexcept {
   return *this;
 }
 
-GuardCondition::~GuardCondition() { deleteEntity(handle_); }
+GuardCondition::~GuardCondition() {
+  deleteEntity(handle_);
+}
 
-void GuardCondition::trigger() noexcept { dds_set_guardcondition(handle_, true); }
+void GuardCondition::trigger() noexcept {
+  dds_set_guardcondition(handle_, true);
+}
 
 bool GuardCondition::reset() noexcept {
   bool was = false;
@@ -336,7 +340,9 @@ WaitSet& WaitSet::operator=(WaitSet&& other) noexcept {
   return *this;
 }
 
-WaitSet::~WaitSet() { deleteEntity(handle_); }
+WaitSet::~WaitSet() {
+  deleteEntity(handle_);
+}
 
 Status WaitSet::attach(Entity condition, std::intptr_t token) {
   const dds_return_t rc = dds_waitset_attach(handle_, condition, token);

@@ -6,12 +6,18 @@ namespace hppm::dds {
 
 std::string_view topicName(TopicKind kind) noexcept {
   switch (kind) {
-    case TopicKind::MapUpload: return "hppm/map_upload";
-    case TopicKind::MapRegistry: return "hppm/map_registry";
-    case TopicKind::MapAck: return "hppm/map_ack";
-    case TopicKind::PlanRequest: return "hppm/plan_request";
-    case TopicKind::PlanReply: return "hppm/plan_reply";
-    case TopicKind::ServerStatus: return "hppm/server_status";
+    case TopicKind::MapUpload:
+      return "hppm/map_upload";
+    case TopicKind::MapRegistry:
+      return "hppm/map_registry";
+    case TopicKind::MapAck:
+      return "hppm/map_ack";
+    case TopicKind::PlanRequest:
+      return "hppm/plan_request";
+    case TopicKind::PlanReply:
+      return "hppm/plan_reply";
+    case TopicKind::ServerStatus:
+      return "hppm/server_status";
   }
   return "hppm/unknown";
 }
@@ -68,7 +74,9 @@ void fillCommon(const TopicQos& q, dds_qos_t* qos) {
 }
 }  // namespace
 
-void fillReaderQos(TopicKind kind, dds_qos_t* qos) { fillCommon(topicQos(kind), qos); }
+void fillReaderQos(TopicKind kind, dds_qos_t* qos) {
+  fillCommon(topicQos(kind), qos);
+}
 
 void fillWriterQos(TopicKind kind, dds_qos_t* qos) {
   const TopicQos q = topicQos(kind);

@@ -45,7 +45,9 @@ using namespace std::chrono_literals;
 
 const std::string kMapsDir = std::string(HPPM_TEST_DATA_DIR) + "/maps/";
 
-double ms(Clock::duration d) { return std::chrono::duration<double, std::milli>(d).count(); }
+double ms(Clock::duration d) {
+  return std::chrono::duration<double, std::milli>(d).count();
+}
 
 double median(std::vector<double> v) {
   if (v.empty()) return 0.0;
@@ -112,8 +114,8 @@ Service& service(std::uint32_t domain, unsigned workers) {
   o.domain = domain;
   const std::string profile = HPPM_LOOPBACK_PROFILE;
   o.config = profile.substr(0, profile.rfind('/')) + "/hppmd.json";
-  o.args = {"--workers", std::to_string(workers), "--queue-capacity", "1024", "--log-level",
-            "warn"};
+  o.args = {"--workers", std::to_string(workers), "--queue-capacity",
+            "1024",      "--log-level",           "warn"};
   Service s;
   s.server = std::make_unique<hppm::test::ServerProcess>(o);
   if (!s.server->start()) {
@@ -242,15 +244,16 @@ int main(int argc, char** argv) {
   // Never leave loopback: default to the loopback profile.
   setenv("CYCLONEDDS_URI", "file://" HPPM_LOOPBACK_PROFILE, /*overwrite=*/0);
   benchmark::AddCustomContext("hppm_build_type", HPPM_BENCH_BUILD_TYPE);
-  benchmark::AddCustomContext("hardware_threads", std::to_string(std::thread::hardware_concurrency()));
+  benchmark::AddCustomContext("hardware_threads",
+                              std::to_string(std::thread::hardware_concurrency()));
   benchmark::AddCustomContext("cyclonedds_uri", std::getenv("CYCLONEDDS_URI"));
   for (const std::string name : {"paper-200-s1", "paper-2000-s1"}) {
-    benchmark::RegisterBenchmark(("BM_InProcess/" + name).c_str(),
-                                 [name](benchmark::State& st) { BM_InProcess(st, name); })
-        ->Unit(benchmark::kMillisecond);
-    benchmark::RegisterBenchmark(("BM_RoundTrip/" + name).c_str(),
-                                 [name](benchmark::State& st) { BM_RoundTrip(st, name); })
-        ->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark(("BM_InProcess/" + name).c_str(), [name](benchmark::State& st) {
+      BM_InProcess(st, name);
+    })->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark(("BM_RoundTrip/" + name).c_str(), [name](benchmark::State& st) {
+      BM_RoundTrip(st, name);
+    })->Unit(benchmark::kMillisecond);
   }
   benchmark::RegisterBenchmark("BM_RoundTripIdleClients/paper-200-s1", BM_RoundTripIdleClients)
       ->Arg(0)

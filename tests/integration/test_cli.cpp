@@ -1,8 +1,8 @@
 // Runs the built `hppm` executable (path from CMake: HPPM_CLI_PATH) and checks its
 // contract: exit codes, map-v1 JSON lines in query order, SVG output, error messages.
 #include <gtest/gtest.h>
-#include <unistd.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
@@ -44,8 +44,8 @@ std::string quote(const std::string& s) {
 CliRun hppm(const std::vector<std::string>& args) {
   // ctest runs every test case in its own process, in parallel: the pid keeps the names apart.
   static int counter = 0;
-  const std::string err_file = ::testing::TempDir() + "hppm_stderr_" +
-                               std::to_string(::getpid()) + "_" + std::to_string(++counter);
+  const std::string err_file = ::testing::TempDir() + "hppm_stderr_" + std::to_string(::getpid()) +
+                               "_" + std::to_string(++counter);
   std::string cmd = quote(HPPM_CLI_PATH);
   // Appended piecewise: GCC 12 warns falsely (-Wrestrict) on "literal" + std::string&&.
   for (const auto& a : args) {

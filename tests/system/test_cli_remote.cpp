@@ -1,6 +1,5 @@
 // `hppm status | maps | plan` through the real hppmd (domains 150-159, loopback profile).
 #include <gtest/gtest.h>
-
 #include <sys/wait.h>
 
 #include <cstdio>
@@ -82,7 +81,7 @@ TEST(CliRemote, UploadListShowAndPlanIdenticalToLocal) {
   const std::string queries = kMaps + "paper-2000-s1.queries.json";
   const CliRun remote = runCli(d + "plan --map paper-2000-s1 --queries " + queries + " --json");
   const CliRun local = runCli("plan --local --map " + kMaps + "paper-2000-s1.map.json --queries " +
-                         queries + " --json");
+                              queries + " --json");
   EXPECT_EQ(remote.exit_code, local.exit_code);
   const auto r = lines(remote.out);
   const auto l = lines(local.out);

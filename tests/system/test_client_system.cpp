@@ -1,6 +1,5 @@
 // hppm::client against the real hppmd (one DDS domain per test, loopback profile).
 #include <gtest/gtest.h>
-
 #include <signal.h>
 
 #include <atomic>
@@ -129,10 +128,12 @@ TEST(ClientSystem, ConnectStatusUploadListAndGet) {
   ASSERT_FALSE(rejected.isOk());
   EXPECT_EQ(rejected.status().code(), StatusCode::InvalidMap) << rejected.status().toString();
 
-  ASSERT_TRUE(eventually([&] {
-    auto s = client.serverStatus(1s);
-    return s && s.value().maps_held >= 1;
-  }, 10s));
+  ASSERT_TRUE(eventually(
+      [&] {
+        auto s = client.serverStatus(1s);
+        return s && s.value().maps_held >= 1;
+      },
+      10s));
   auto maps = client.listMaps(10s);
   ASSERT_TRUE(maps.isOk()) << maps.status().toString();
   ASSERT_EQ(maps.value().size(), 1u);
@@ -186,8 +187,8 @@ TEST(ClientSystem, UploadThenPlanIsIdenticalToLocal) {
 }
 
 TEST(ClientSystem, EightConcurrentClientsFiftyRequestsEach) {
-  hppm::test::ServerProcess server(serverOptions(142, {"--workers", "2",
-                                                            "--queue-capacity", "1000"}, /*no_maps=*/false));
+  hppm::test::ServerProcess server(
+      serverOptions(142, {"--workers", "2", "--queue-capacity", "1000"}, /*no_maps=*/false));
   ASSERT_TRUE(server.start()) << server.error();
   const auto map = loadMap("paper-200-s1");
   const auto queries = loadQueries("paper-200-s1");
@@ -272,8 +273,8 @@ TEST(ClientSystem, OneClientManyThreadsAndCallbacks) {
 }
 
 TEST(ClientSystem, AClientThatStopsReadingDoesNotDelayAnother) {
-  hppm::test::ServerProcess server(serverOptions(144, {"--workers", "2",
-                                                            "--queue-capacity", "1000"}, /*no_maps=*/false));
+  hppm::test::ServerProcess server(
+      serverOptions(144, {"--workers", "2", "--queue-capacity", "1000"}, /*no_maps=*/false));
   ASSERT_TRUE(server.start()) << server.error();
   const auto map = loadMap("paper-2000-s1");
   const auto queries = loadQueries("paper-2000-s1");
@@ -350,6 +351,5 @@ TEST(ClientSystem, NoServerMeansTimeoutNamingIt) {
   const PlanResult r = client.plan({"m", 0, {0, 0}, {1, 1}, {}}, 200ms);
   EXPECT_EQ(r.status, StatusCode::Timeout);
   EXPECT_NE(r.message.find("no hppm server"), std::string::npos) << r.message;
-  EXPECT_EQ(client.uploadMap(loadMap("paper-200-s1"), 200ms).status().code(),
-            StatusCode::Timeout);
+  EXPECT_EQ(client.uploadMap(loadMap("paper-200-s1"), 200ms).status().code(), StatusCode::Timeout);
 }

@@ -33,7 +33,7 @@ T must(hppm::common::Result<T> r) {
 /// Answers plan requests with the straight segment start -> goal (message = seq), acks
 /// uploads and publishes them in the registry. Modes: drop replies, or corrupt them.
 class FakeServer {
-public:
+ public:
   enum class Mode { Echo, Drop, NonFinite };
 
   explicit FakeServer(std::uint32_t domain, Mode mode = Mode::Echo)
@@ -62,7 +62,7 @@ public:
 
   std::size_t served() const { return served_; }
 
-private:
+ private:
   void publishStatus() {
     dds::ServerStatusMsg s;
     s.server_id = "fake";
@@ -143,7 +143,9 @@ Client makeClient(std::uint32_t domain) {
   return must(Client::create(o));
 }
 
-PlanQuery query(double i) { return {"m", 0, {i, 0.5}, {0.5, i}, {}}; }
+PlanQuery query(double i) {
+  return {"m", 0, {i, 0.5}, {0.5, i}, {}};
+}
 
 }  // namespace
 

@@ -9,8 +9,8 @@
 
 #include "hppm/common/field.hpp"
 #include "hppm/common/path_validator.hpp"
-#include "repulsion.hpp"
-#include "spatial_grid.hpp"
+#include "numerics/repulsion.hpp"
+#include "numerics/spatial_grid.hpp"
 
 namespace hppm::common {
 namespace {
@@ -207,8 +207,7 @@ TEST(Repulsion, LegWallsAreSplitWhereTheLineLeavesAndSignedBySide) {
   for (const SuperellipseWall& w : walls) {
     const Vec2 face{std::clamp(w.centre.x, 0.0, 1.0), std::clamp(w.centre.y, 0.0, 1.0)};
     if (std::abs(detail::signedSide(a, b, face)) < 0.05) continue;  // near the crossing
-    EXPECT_EQ(w.p > 0.0, detail::signedSide(a, b, face) > 0.0)
-        << w.centre.x << ", " << w.centre.y;
+    EXPECT_EQ(w.p > 0.0, detail::signedSide(a, b, face) > 0.0) << w.centre.x << ", " << w.centre.y;
   }
 }
 

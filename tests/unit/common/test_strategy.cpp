@@ -4,27 +4,27 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cstdlib>
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <map>
-#include <numbers>
-#include <random>
-#include <thread>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <numbers>
+#include <random>
 #include <string>
+#include <thread>
 
 #include "hppm/common/map_io.hpp"
 #include "hppm/common/path_validator.hpp"
 #include "hppm/common/planner.hpp"
 #include "hppm/common/worker_pool.hpp"
-#include "prepared_map_data.hpp"
-#include "strategy_aux.hpp"
-#include "spatial_grid.hpp"
-#include "strategy_grid.hpp"
-#include "strategy_legs.hpp"
-#include "strategy_shorten.hpp"
+#include "numerics/spatial_grid.hpp"
+#include "planner/prepared_map_data.hpp"
+#include "strategies/strategy_aux.hpp"
+#include "strategies/strategy_grid.hpp"
+#include "strategies/strategy_legs.hpp"
+#include "strategies/strategy_shorten.hpp"
 
 namespace hppm::common {
 namespace {
@@ -159,7 +159,7 @@ TEST(CircleIndex, MapViewAgreesWithBruteForceWithAndWithoutClearance) {
     ASSERT_EQ(f.map->isFree(a), bruteSegment(a, a, 0.0)) << k;
     hits += free0 ? 0 : 1;
   }
-  EXPECT_GT(hits, 100);   // both outcomes exercised
+  EXPECT_GT(hits, 100);  // both outcomes exercised
   EXPECT_LT(hits, 3900);
   // A point just inside the clearance band of a circle: free for the validator's grid, not
   // for the strategies' view.
@@ -224,8 +224,7 @@ void checkFamily(const std::string& name, Strategy s, double factor, double min_
     if (f.optimum[q] < 0.0) continue;
     ++solvable;
     if (r.status != StatusCode::Ok) {
-      ADD_FAILURE() << name << " query " << q << ": " << statusName(r.status) << " "
-                    << r.message;
+      ADD_FAILURE() << name << " query " << q << ": " << statusName(r.status) << " " << r.message;
       continue;
     }
     ++ok;
@@ -238,10 +237,18 @@ void checkFamily(const std::string& name, Strategy s, double factor, double min_
   EXPECT_GE(static_cast<double>(ok), min_success * static_cast<double>(solvable)) << name;
 }
 
-TEST(RobustStrategy, Paper200) { checkFamily("paper-200-s1", Strategy::Robust, 1.2, 1.0); }
-TEST(RobustStrategy, Paper2000) { checkFamily("paper-2000-s1", Strategy::Robust, 1.2, 1.0); }
-TEST(RobustStrategy, Scale20000) { checkFamily("scale-20000-s1", Strategy::Robust, 1.2, 1.0); }
-TEST(RobustStrategy, Narrow) { checkFamily("narrow-s1", Strategy::Robust, 1.2, 1.0); }
+TEST(RobustStrategy, Paper200) {
+  checkFamily("paper-200-s1", Strategy::Robust, 1.2, 1.0);
+}
+TEST(RobustStrategy, Paper2000) {
+  checkFamily("paper-2000-s1", Strategy::Robust, 1.2, 1.0);
+}
+TEST(RobustStrategy, Scale20000) {
+  checkFamily("scale-20000-s1", Strategy::Robust, 1.2, 1.0);
+}
+TEST(RobustStrategy, Narrow) {
+  checkFamily("narrow-s1", Strategy::Robust, 1.2, 1.0);
+}
 TEST(RobustStrategy, EnclosedSolvable) {
   checkFamily("enclosed-s1", Strategy::Robust, 1.2, 1.0);
 }
@@ -419,8 +426,8 @@ TEST(LocalMap, WallsKeepTheLegInsideItsRegion) {
   for (std::size_t k = 0; k < out.size(); ++k) {
     EXPECT_EQ(out[k].obstacles, detail::circlesInRegion(index, tasks[k].roi).size());
     for (const Vec2& p : out[k].track.points) {
-      EXPECT_TRUE(tasks[k].roi.contains(p)) << "leg " << k << " left its region at " << p.x
-                                            << ", " << p.y;
+      EXPECT_TRUE(tasks[k].roi.contains(p))
+          << "leg " << k << " left its region at " << p.x << ", " << p.y;
     }
     if (out[k].usable()) ++ok;
   }
@@ -473,8 +480,10 @@ TEST(RobustProperty, RandomDenseMapsGiveValidPathsOrCorrectNoPath) {
     ASSERT_TRUE(pm.isOk());
     const ConfigSpace& space = pm.value()->space();
     Vec2 a, b;
-    do a = {uniform(0.0, 1.0), uniform(0.0, 1.0)}; while (!isFree(space, a));
-    do b = {uniform(0.0, 1.0), uniform(0.0, 1.0)}; while (!isFree(space, b));
+    do a = {uniform(0.0, 1.0), uniform(0.0, 1.0)};
+    while (!isFree(space, a));
+    do b = {uniform(0.0, 1.0), uniform(0.0, 1.0)};
+    while (!isFree(space, b));
     const PlanResult r = plan(*pm.value(), {a, b, {}}, {}, pool);
     if (r.status == StatusCode::Ok) {
       ++ok;

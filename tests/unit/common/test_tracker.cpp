@@ -9,7 +9,7 @@
 #include "hppm/common/map.hpp"
 #include "hppm/common/path_validator.hpp"
 #include "hppm/common/tracker.hpp"
-#include "repulsion.hpp"
+#include "numerics/repulsion.hpp"
 
 namespace hppm::common {
 namespace {

@@ -18,7 +18,10 @@ struct IdlConstant {
   unsigned value;
 };
 
-#define HPPM_IDL_STATUS(n) IdlConstant{#n, hppm_idl_STATUS_##n}
+#define HPPM_IDL_STATUS(n)  \
+  IdlConstant {             \
+#n, hppm_idl_STATUS_##n \
+  }
 // Every STATUS_* constant of idl/hppm.idl. Adding one there without adding it here fails
 // the count check below against the number of `const unsigned short STATUS_` lines.
 const std::vector<IdlConstant> kIdlStatus = {

@@ -1,7 +1,6 @@
 // Loopback pub/sub through hppm::dds (CYCLONEDDS_URI = the loopback profile, domain 41).
-#include <gtest/gtest.h>
-
 #include <dds/dds.h>
+#include <gtest/gtest.h>
 
 #include <chrono>
 #include <thread>

@@ -97,7 +97,7 @@ struct ServerInfo {
 
 /// Client of hppmd. Move-only; destroying it completes every waiting call with Cancelled.
 class Client {
-public:
+ public:
   /// Creates the DDS entities and starts the receive thread (does not wait for a server).
   /// @return the client, or Internal naming the DDS error.
   static common::Result<Client> create(ClientOptions options);
@@ -134,8 +134,7 @@ public:
 
   /// One map the server holds, with its circles. @return the map, UnknownMap, or Timeout.
   common::Result<common::Map> getMap(const std::string& map_id);
-  common::Result<common::Map> getMap(const std::string& map_id,
-                                     std::chrono::milliseconds timeout);
+  common::Result<common::Map> getMap(const std::string& map_id, std::chrono::milliseconds timeout);
 
   /// Plans through the server and blocks for the reply (at most `timeout`). Never throws.
   /// result.time_ms is the planner's time inside the server.
@@ -161,7 +160,7 @@ public:
   /// The client's 16-byte id (hex), as the server logs it.
   std::string clientId() const;
 
-private:
+ private:
   struct Impl;
   explicit Client(std::unique_ptr<Impl> impl);
   std::unique_ptr<Impl> impl_;

@@ -32,7 +32,7 @@ struct PreparedMapData;  // configuration space, normalisation, spatial index (p
 /// A validated map in configuration space with everything planning precomputes (normalised
 /// frame, spatial index). Build once per map version; share as shared_ptr<const>.
 class PreparedMap {
-public:
+ public:
   /// Validates (validateMap) and prepares. @return the map, or InvalidMap naming the field.
   static Result<std::shared_ptr<const PreparedMap>> build(Map map);
 
@@ -40,13 +40,13 @@ public:
   PreparedMap(const PreparedMap&) = delete;
   PreparedMap& operator=(const PreparedMap&) = delete;
 
-  const Map& map() const noexcept;               ///< as given (workspace)
-  const ConfigSpace& space() const noexcept;     ///< grown circles, shrunk bounds
+  const Map& map() const noexcept;            ///< as given (workspace)
+  const ConfigSpace& space() const noexcept;  ///< grown circles, shrunk bounds
   /// Free-point test with the spatial index (same answer as isFree(space(), p)).
   bool isFree(Vec2 p) const noexcept;
   const detail::PreparedMapData& data() const noexcept { return *data_; }
 
-private:
+ private:
   explicit PreparedMap(std::unique_ptr<detail::PreparedMapData> data);
   std::unique_ptr<detail::PreparedMapData> data_;
 };

@@ -18,32 +18,32 @@ enum class StatusCode : std::uint16_t {
   Ok = 0,
 
   // 1xx: the request (or map) is wrong; retrying the same request cannot succeed.
-  InvalidRequest = 100,     ///< generic malformed request (non-finite numbers, bad options)
-  InvalidMap = 101,         ///< map fails map-v1 validation
-  UnknownMap = 102,         ///< no map with this id (or this version) is held
-  StartNotFree = 103,       ///< start outside the (shrunk) bounds or inside a grown circle
-  GoalNotFree = 104,        ///< goal outside the (shrunk) bounds or inside a grown circle
-  RequestTooLarge = 105,    ///< exceeds a configured size limit (obstacles, points, strings)
-  InvalidOption = 106,      ///< a planner option is out of its documented range
-  MapVersionMismatch = 107, ///< the map id exists but not in the requested version
+  InvalidRequest = 100,      ///< generic malformed request (non-finite numbers, bad options)
+  InvalidMap = 101,          ///< map fails map-v1 validation
+  UnknownMap = 102,          ///< no map with this id (or this version) is held
+  StartNotFree = 103,        ///< start outside the (shrunk) bounds or inside a grown circle
+  GoalNotFree = 104,         ///< goal outside the (shrunk) bounds or inside a grown circle
+  RequestTooLarge = 105,     ///< exceeds a configured size limit (obstacles, points, strings)
+  InvalidOption = 106,       ///< a planner option is out of its documented range
+  MapVersionMismatch = 107,  ///< the map id exists but not in the requested version
 
   // 2xx: the request was valid; this is what planning found.
-  NoPath = 200,            ///< start and goal proven to lie in different free components
-  Failed = 201,            ///< no path found within the limits, nothing proven (generic)
-  StepLimit = 202,         ///< the spherical algorithm hit its step limit
-  Timeout = 203,           ///< the request's deadline passed
-  Cancelled = 204,         ///< cancelled by the caller or by shutdown
-  CorrectorDiverged = 205, ///< Newton–Raphson corrector did not reach eq. 14's tolerance
-  SingularJacobian = 206,  ///< the augmented Jacobian (eq. 13) became singular
-  PredictorBlocked = 207,  ///< every predictor retry landed in a prohibited area (eq. 8)
-  Reversion = 208,         ///< the corrector kept converging back onto the traced curve
-  Stagnation = 209,        ///< no progress / cycling detected on the homotopy curve
-  LambdaDiverged = 210,    ///< lambda left its sane range (curve escapes to infinity)
-  InvalidPath = 211,       ///< a traced path failed independent validation and could not be repaired
+  NoPath = 200,             ///< start and goal proven to lie in different free components
+  Failed = 201,             ///< no path found within the limits, nothing proven (generic)
+  StepLimit = 202,          ///< the spherical algorithm hit its step limit
+  Timeout = 203,            ///< the request's deadline passed
+  Cancelled = 204,          ///< cancelled by the caller or by shutdown
+  CorrectorDiverged = 205,  ///< Newton–Raphson corrector did not reach eq. 14's tolerance
+  SingularJacobian = 206,   ///< the augmented Jacobian (eq. 13) became singular
+  PredictorBlocked = 207,   ///< every predictor retry landed in a prohibited area (eq. 8)
+  Reversion = 208,          ///< the corrector kept converging back onto the traced curve
+  Stagnation = 209,         ///< no progress / cycling detected on the homotopy curve
+  LambdaDiverged = 210,     ///< lambda left its sane range (curve escapes to infinity)
+  InvalidPath = 211,  ///< a traced path failed independent validation and could not be repaired
 
   // 3xx: the service cannot take the request now; retrying later may succeed.
-  Busy = 300,         ///< request queue full
-  ShuttingDown = 301, ///< server is stopping
+  Busy = 300,          ///< request queue full
+  ShuttingDown = 301,  ///< server is stopping
 
   // 9xx: a bug or an environment failure.
   Internal = 900,
@@ -51,14 +51,30 @@ enum class StatusCode : std::uint16_t {
 
 /// Every StatusCode value, in numeric order (used by the IDL-consistency test and the CLI).
 inline constexpr StatusCode kAllStatusCodes[] = {
-    StatusCode::Ok,           StatusCode::InvalidRequest,    StatusCode::InvalidMap,
-    StatusCode::UnknownMap,   StatusCode::StartNotFree,      StatusCode::GoalNotFree,
-    StatusCode::RequestTooLarge, StatusCode::InvalidOption,  StatusCode::MapVersionMismatch,
-    StatusCode::NoPath,       StatusCode::Failed,            StatusCode::StepLimit,
-    StatusCode::Timeout,      StatusCode::Cancelled,         StatusCode::CorrectorDiverged,
-    StatusCode::SingularJacobian, StatusCode::PredictorBlocked, StatusCode::Reversion,
-    StatusCode::Stagnation,   StatusCode::LambdaDiverged,    StatusCode::InvalidPath,
-    StatusCode::Busy,         StatusCode::ShuttingDown,      StatusCode::Internal,
+    StatusCode::Ok,
+    StatusCode::InvalidRequest,
+    StatusCode::InvalidMap,
+    StatusCode::UnknownMap,
+    StatusCode::StartNotFree,
+    StatusCode::GoalNotFree,
+    StatusCode::RequestTooLarge,
+    StatusCode::InvalidOption,
+    StatusCode::MapVersionMismatch,
+    StatusCode::NoPath,
+    StatusCode::Failed,
+    StatusCode::StepLimit,
+    StatusCode::Timeout,
+    StatusCode::Cancelled,
+    StatusCode::CorrectorDiverged,
+    StatusCode::SingularJacobian,
+    StatusCode::PredictorBlocked,
+    StatusCode::Reversion,
+    StatusCode::Stagnation,
+    StatusCode::LambdaDiverged,
+    StatusCode::InvalidPath,
+    StatusCode::Busy,
+    StatusCode::ShuttingDown,
+    StatusCode::Internal,
 };
 
 /// Stable snake_case name of a code, e.g. "start_not_free". Thread-safe.
@@ -70,7 +86,7 @@ std::string_view mapV1StatusString(StatusCode code) noexcept;
 
 /// A code with a human-readable message. Cheap to copy for Ok (empty message).
 class Status {
-public:
+ public:
   Status() = default;
   Status(StatusCode code, std::string message) : code_(code), message_(std::move(message)) {}
 
@@ -84,7 +100,7 @@ public:
   /// "code_name: message" (or "ok").
   std::string toString() const;
 
-private:
+ private:
   StatusCode code_ = StatusCode::Ok;
   std::string message_;
 };
@@ -93,9 +109,9 @@ private:
 /// (asserted in debug builds).
 template <typename T>
 class Result {
-public:
-  Result(T value) : data_(std::move(value)) {}           // NOLINT(implicit)
-  Result(Status status) : data_(std::move(status)) {}    // NOLINT(implicit)
+ public:
+  Result(T value) : data_(std::move(value)) {}         // NOLINT(implicit)
+  Result(Status status) : data_(std::move(status)) {}  // NOLINT(implicit)
 
   bool isOk() const noexcept { return std::holds_alternative<T>(data_); }
   explicit operator bool() const noexcept { return isOk(); }
@@ -107,7 +123,7 @@ public:
   /// Ok status when a value is held, else the error.
   Status status() const { return isOk() ? Status::ok() : std::get<Status>(data_); }
 
-private:
+ private:
   std::variant<T, Status> data_;
 };
 

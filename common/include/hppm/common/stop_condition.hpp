@@ -13,18 +13,18 @@ namespace hppm::common {
 
 /// A shared cancellation flag. Copies share the flag.
 class CancelToken {
-public:
+ public:
   CancelToken() : flag_(std::make_shared<std::atomic<bool>>(false)) {}
   void cancel() const noexcept { flag_->store(true, std::memory_order_relaxed); }
   bool cancelled() const noexcept { return flag_->load(std::memory_order_relaxed); }
 
-private:
+ private:
   std::shared_ptr<std::atomic<bool>> flag_;
 };
 
 /// Deadline + cancel token. Cheap to copy; poll check() every few steps.
 class StopCondition {
-public:
+ public:
   using Clock = std::chrono::steady_clock;
 
   /// No deadline, never cancelled (unless `token` is).
@@ -49,7 +49,7 @@ public:
     return StatusCode::Ok;
   }
 
-private:
+ private:
   Clock::time_point deadline_;
   CancelToken token_;
 };

@@ -14,7 +14,7 @@ namespace hppm::common {
 /// pool worker may itself call runAll() without deadlocking the pool. Tasks must not throw
 /// (wrap them); runAll is thread-safe.
 class TaskExecutor {
-public:
+ public:
   virtual ~TaskExecutor() = default;
   virtual void runAll(std::vector<std::function<void()>>& tasks) = 0;
   /// Number of threads that may run tasks at once (>= 1).
@@ -23,7 +23,7 @@ public:
 
 /// Runs tasks one after another on the calling thread.
 class InlineExecutor final : public TaskExecutor {
-public:
+ public:
   void runAll(std::vector<std::function<void()>>& tasks) override {
     for (auto& t : tasks) t();
   }

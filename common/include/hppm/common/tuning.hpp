@@ -192,8 +192,7 @@ struct PaperVariant {
   double repulsion_scale;
   double margin_factor;
 };
-inline constexpr PaperVariant kPaperVariants[] = {
-    {1.0, 0.35}, {1.0, 1.0}, {0.35, 0.6}, {2.8, 0.6}};
+inline constexpr PaperVariant kPaperVariants[] = {{1.0, 0.35}, {1.0, 1.0}, {0.35, 0.6}, {2.8, 0.6}};
 inline constexpr double kPaperMarginAbs = 0.02;
 /// A segment failing in every variant is split at a new auxiliary point (eqs. 17-18 on that
 /// segment) at most this many times.

@@ -17,7 +17,7 @@
 namespace hppm::common {
 
 class WorkerPool final : public TaskExecutor {
-public:
+ public:
   /// Starts `threads` workers (>= 1).
   explicit WorkerPool(unsigned threads);
   /// Finishes queued work, then joins the workers.
@@ -41,7 +41,7 @@ public:
   /// Number of post()ed jobs that threw (swallowed by the worker's firewall). Thread-safe.
   std::size_t jobExceptions() const;
 
-private:
+ private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

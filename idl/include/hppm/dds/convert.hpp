@@ -51,8 +51,7 @@ common::Status fromWire(const hppm_idl_MapUpload& in, const Limits& limits, MapU
 common::Status fromWire(const hppm_idl_MapUploadAck& in, const Limits& limits,
                         MapUploadAckMsg& out);
 common::Status fromWire(const hppm_idl_MapEntry& in, const Limits& limits, MapEntryMsg& out);
-common::Status fromWire(const hppm_idl_PlanRequest& in, const Limits& limits,
-                        PlanRequestMsg& out);
+common::Status fromWire(const hppm_idl_PlanRequest& in, const Limits& limits, PlanRequestMsg& out);
 common::Status fromWire(const hppm_idl_PlanReply& in, const Limits& limits, PlanReplyMsg& out);
 common::Status fromWire(const hppm_idl_ServerStatus& in, const Limits& limits,
                         ServerStatusMsg& out);

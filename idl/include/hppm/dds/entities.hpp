@@ -47,7 +47,7 @@ using Entity = std::int32_t;
 
 /// A domain participant. Honours CYCLONEDDS_URI (the loopback profile in tests).
 class Participant {
-public:
+ public:
   /// Creates a participant on `domain_id`. @return Internal naming the DDS error on failure.
   static common::Result<Participant> create(std::uint32_t domain_id);
 
@@ -60,7 +60,7 @@ public:
   Entity handle() const noexcept { return handle_; }
   std::uint32_t domainId() const noexcept { return domain_id_; }
 
-private:
+ private:
   Participant(Entity handle, std::uint32_t domain_id) : handle_(handle), domain_id_(domain_id) {}
   Entity handle_ = 0;
   std::uint32_t domain_id_ = 0;
@@ -91,11 +91,10 @@ struct Received {
 /// PlanReplyMsg, ServerStatusMsg.
 template <typename M>
 class Reader {
-public:
+ public:
   /// Creates the topic entity, the reader (QoS from topicQos()) and a read condition.
   /// @return Internal naming the DDS error on failure.
-  static common::Result<Reader> create(const Participant& participant,
-                                       ReaderOptions options = {});
+  static common::Result<Reader> create(const Participant& participant, ReaderOptions options = {});
 
   Reader(Reader&& other) noexcept;
   Reader& operator=(Reader&& other) noexcept;
@@ -117,7 +116,7 @@ public:
   /// A read condition that is triggered while any sample is in the reader (attach to a WaitSet).
   Entity readCondition() const noexcept { return read_condition_; }
 
-private:
+ private:
   Reader() = default;
   void release() noexcept;
   Entity topic_ = 0;
@@ -131,7 +130,7 @@ private:
 /// by an unregister of the instance, so instance tables stay bounded.
 template <typename M>
 class Writer {
-public:
+ public:
   /// @return Internal naming the DDS error on failure.
   static common::Result<Writer> create(const Participant& participant);
 
@@ -153,7 +152,7 @@ public:
 
   Entity handle() const noexcept { return writer_; }
 
-private:
+ private:
   Writer() = default;
   void release() noexcept;
   Entity topic_ = 0;
@@ -162,7 +161,7 @@ private:
 
 /// A condition the application triggers (to wake a WaitSet, e.g. on shutdown).
 class GuardCondition {
-public:
+ public:
   static common::Result<GuardCondition> create(const Participant& participant);
   GuardCondition(GuardCondition&& other) noexcept;
   GuardCondition& operator=(GuardCondition&& other) noexcept;
@@ -176,7 +175,7 @@ public:
   bool reset() noexcept;
   Entity handle() const noexcept { return handle_; }
 
-private:
+ private:
   explicit GuardCondition(Entity handle) : handle_(handle) {}
   Entity handle_ = 0;
 };
@@ -184,7 +183,7 @@ private:
 /// A waitset over read conditions and guard conditions; each attachment carries a token
 /// that wait() reports when it is triggered.
 class WaitSet {
-public:
+ public:
   static common::Result<WaitSet> create(const Participant& participant);
   WaitSet(WaitSet&& other) noexcept;
   WaitSet& operator=(WaitSet&& other) noexcept;
@@ -209,7 +208,7 @@ public:
 
   Entity handle() const noexcept { return handle_; }
 
-private:
+ private:
   explicit WaitSet(Entity handle) : handle_(handle) {}
   Entity handle_ = 0;
 };

@@ -36,10 +36,10 @@ struct ClientIdHash {
 /// tighter ones. A message over a limit converts to StatusCode::RequestTooLarge, its message
 /// naming the field, the size and the limit.
 struct Limits {
-  std::size_t max_circles = 200000;        ///< circles per map upload / map entry
-  std::size_t max_path_points = 1000000;   ///< points per plan reply path
-  std::size_t max_submaps = 4096;          ///< submap statistics per plan reply
-  std::size_t max_map_id_length = 128;     ///< bytes of a map id (IDL bound: 128)
+  std::size_t max_circles = 200000;       ///< circles per map upload / map entry
+  std::size_t max_path_points = 1000000;  ///< points per plan reply path
+  std::size_t max_submaps = 4096;         ///< submap statistics per plan reply
+  std::size_t max_map_id_length = 128;    ///< bytes of a map id (IDL bound: 128)
 };
 
 /// hppm/map_upload (client -> server). map.name is the map id (non-empty, <= 128 bytes).

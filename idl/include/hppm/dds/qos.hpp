@@ -3,14 +3,19 @@
 /// Topic names and QoS, each defined in exactly one place (this header + qos.cpp). Readers and
 /// writers of hppm::dds take their QoS from here; nobody else sets QoS.
 ///
-/// | topic               | type          | dir             | reliability | durability      | history       | notes |
+/// | topic               | type          | dir             | reliability | durability      |
+/// history       | notes |
 /// |---------------------|---------------|-----------------|-------------|-----------------|---------------|-------|
-/// | hppm/map_upload     | MapUpload     | client -> server| RELIABLE    | TRANSIENT_LOCAL | KEEP_LAST 1   | key map_id: a late/restarted server still sees the uploads |
-/// | hppm/map_registry   | MapEntry      | server -> all   | RELIABLE    | TRANSIENT_LOCAL | KEEP_LAST 1   | key map_id; liveliness 1 s |
-/// | hppm/map_ack        | MapUploadAck  | server -> client| RELIABLE    | VOLATILE        | KEEP_LAST 8   | key client_id+seq; unregistered after write; liveliness 1 s |
-/// | hppm/plan_request   | PlanRequest   | client -> server| RELIABLE    | VOLATILE        | KEEP_ALL      | key client_id+seq; unregistered after write |
-/// | hppm/plan_reply     | PlanReply     | server -> client| RELIABLE    | VOLATILE        | KEEP_LAST 8   | key client_id+seq; unregistered after write; liveliness 1 s |
-/// | hppm/server_status  | ServerStatus  | server -> all   | RELIABLE    | TRANSIENT_LOCAL | KEEP_LAST 1   | key server_id; liveliness 1 s |
+/// | hppm/map_upload     | MapUpload     | client -> server| RELIABLE    | TRANSIENT_LOCAL |
+/// KEEP_LAST 1   | key map_id: a late/restarted server still sees the uploads | | hppm/map_registry
+/// | MapEntry      | server -> all   | RELIABLE    | TRANSIENT_LOCAL | KEEP_LAST 1   | key map_id;
+/// liveliness 1 s | | hppm/map_ack        | MapUploadAck  | server -> client| RELIABLE    |
+/// VOLATILE        | KEEP_LAST 8   | key client_id+seq; unregistered after write; liveliness 1 s |
+/// | hppm/plan_request   | PlanRequest   | client -> server| RELIABLE    | VOLATILE        |
+/// KEEP_ALL      | key client_id+seq; unregistered after write | | hppm/plan_reply     | PlanReply
+/// | server -> client| RELIABLE    | VOLATILE        | KEEP_LAST 8   | key client_id+seq;
+/// unregistered after write; liveliness 1 s | | hppm/server_status  | ServerStatus  | server -> all
+/// | RELIABLE    | TRANSIENT_LOCAL | KEEP_LAST 1   | key server_id; liveliness 1 s |
 ///
 /// Why: replies are KEEP_LAST, never KEEP_ALL: with a KEEP_ALL reply writer one frozen client
 /// blocked replies to every client (measured, ../shared/notes/cyclonedds.md). Every reply is
@@ -45,11 +50,12 @@ enum class Durability : std::uint8_t { Volatile, TransientLocal };
 struct TopicQos {
   bool reliable = true;
   Durability durability = Durability::Volatile;
-  bool keep_all = false;             ///< KEEP_ALL history, else KEEP_LAST(depth)
-  std::int32_t depth = 1;            ///< KEEP_LAST depth
-  std::int64_t liveliness_lease_ms = 0;  ///< AUTOMATIC liveliness lease on writers; 0 = default (infinite)
-  bool unregister_after_write = false;   ///< request/reply topics: one instance per message
-  std::int64_t max_blocking_ms = 1000;   ///< how long a RELIABLE write may block on a full history
+  bool keep_all = false;   ///< KEEP_ALL history, else KEEP_LAST(depth)
+  std::int32_t depth = 1;  ///< KEEP_LAST depth
+  std::int64_t liveliness_lease_ms =
+      0;  ///< AUTOMATIC liveliness lease on writers; 0 = default (infinite)
+  bool unregister_after_write = false;  ///< request/reply topics: one instance per message
+  std::int64_t max_blocking_ms = 1000;  ///< how long a RELIABLE write may block on a full history
 };
 
 /// The QoS for a topic.

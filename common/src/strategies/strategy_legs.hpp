@@ -16,16 +16,16 @@
 #include "hppm/common/plan_result.hpp"
 #include "hppm/common/planner.hpp"
 #include "hppm/common/tracker.hpp"
-#include "spatial_grid.hpp"
+#include "numerics/spatial_grid.hpp"
 
 namespace hppm::common::detail {
 
 struct LegTask {
-  Vec2 a;                       ///< leg start (map frame, free)
-  Vec2 b;                       ///< leg goal (map frame, free, != a)
-  Bounds roi;                   ///< region of interest (map frame, inside the bounds)
-  double repulsion_scale = 1.0; ///< factor on the rule's |p_i| (1 = the rule)
-  std::uint32_t max_steps = 0;  ///< 0 = options.max_steps or the tracker's default
+  Vec2 a;                        ///< leg start (map frame, free)
+  Vec2 b;                        ///< leg goal (map frame, free, != a)
+  Bounds roi;                    ///< region of interest (map frame, inside the bounds)
+  double repulsion_scale = 1.0;  ///< factor on the rule's |p_i| (1 = the rule)
+  std::uint32_t max_steps = 0;   ///< 0 = options.max_steps or the tracker's default
 };
 
 struct LegOutcome {

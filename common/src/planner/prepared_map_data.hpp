@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "hppm/common/map.hpp"
-#include "spatial_grid.hpp"
+#include "numerics/spatial_grid.hpp"
 
 namespace hppm::common::detail {
 

@@ -1,9 +1,9 @@
 // Direct strategy: one HPPM curve A -> B on the whole map (paper sections III-IV).
 #include <chrono>
 
-#include "prepared_map_data.hpp"
-#include "repulsion.hpp"
-#include "strategies.hpp"
+#include "numerics/repulsion.hpp"
+#include "planner/prepared_map_data.hpp"
+#include "strategies/strategies.hpp"
 
 namespace hppm::common::detail {
 
@@ -18,8 +18,8 @@ TrackResult traceLeg(const PreparedMap& map, Vec2 a, Vec2 b, std::span<const Cir
   // The whole map's circles: share the prepared map's grid for the chord test.
   const bool whole_map =
       norm_circles.data() == d.norm_circles.data() && norm_circles.size() == d.norm_circles.size();
-  const ObstacleField field = makeLegField(norm_circles, &confine, an, bn, overrides,
-                                           whole_map ? d.norm_grid : nullptr);
+  const ObstacleField field =
+      makeLegField(norm_circles, &confine, an, bn, overrides, whole_map ? d.norm_grid : nullptr);
   TrackOptions topt;
   topt.max_steps = options.max_steps;
   topt.initial_step = options.initial_step;

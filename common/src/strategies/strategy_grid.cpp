@@ -1,4 +1,4 @@
-#include "strategy_grid.hpp"
+#include "strategies/strategy_grid.hpp"
 
 #include <algorithm>
 #include <array>
@@ -10,7 +10,7 @@
 #include <sstream>
 
 #include "hppm/common/tuning.hpp"
-#include "prepared_map_data.hpp"
+#include "planner/prepared_map_data.hpp"
 
 namespace hppm::common::detail {
 
@@ -47,8 +47,8 @@ FreeSpaceGrid::FreeSpaceGrid(const ConfigSpace& space, int cells_per_side, doubl
     const int j1 = std::min(ny_ - 1, static_cast<int>(std::floor((c.y + ru - origin_.y) / ch_)));
     for (int j = j0; j <= j1; ++j) {
       const double y0 = origin_.y + j * ch_, y1 = y0 + ch_;
-      const double dy_min = (c.y >= y0 && c.y <= y1) ? 0.0 : std::min(std::abs(y0 - c.y),
-                                                                      std::abs(y1 - c.y));
+      const double dy_min =
+          (c.y >= y0 && c.y <= y1) ? 0.0 : std::min(std::abs(y0 - c.y), std::abs(y1 - c.y));
       if (dy_min <= ru) {
         const double hw = std::sqrt(std::max(ru * ru - dy_min * dy_min, 0.0));
         const double xa = std::floor((c.x - hw - origin_.x) / cw_);
@@ -62,7 +62,7 @@ FreeSpaceGrid::FreeSpaceGrid(const ConfigSpace& space, int cells_per_side, doubl
       const double dy_max = std::max(std::abs(y0 - c.y), std::abs(y1 - c.y));
       if (ro > 0.0 && dy_max < ro) {
         const double hw = std::sqrt(ro * ro - dy_max * dy_max);
-        const double xa = std::ceil((c.x - hw - origin_.x) / cw_);        // first cell x0 >= ..
+        const double xa = std::ceil((c.x - hw - origin_.x) / cw_);         // first cell x0 >= ..
         const double xb = std::floor((c.x + hw - origin_.x) / cw_) - 1.0;  // last cell x1 <= ..
         if (xb >= xa && xb >= 0.0 && xa <= nx_ - 1) {
           const int i0 = std::max(0, static_cast<int>(xa));
@@ -88,8 +88,7 @@ std::shared_ptr<FreeSpaceGridCache> makeFreeSpaceGridCache() {
   return std::make_shared<FreeSpaceGridCache>();
 }
 
-std::shared_ptr<const FreeSpaceGrid> mapFreeSpaceGrid(const PreparedMap& map,
-                                                      int cells_per_side) {
+std::shared_ptr<const FreeSpaceGrid> mapFreeSpaceGrid(const PreparedMap& map, int cells_per_side) {
   const PreparedMapData& d = map.data();
   auto build = [&] {
     return std::make_shared<const FreeSpaceGrid>(d.space, cells_per_side, d.strategy_clearance);
@@ -220,8 +219,8 @@ SeparationProof proveSeparated(const FreeSpaceGrid& grid, const ConfigSpace& spa
 
   std::ostringstream m;
   const Vec2 p = enclosed_is_goal ? goal : start;
-  m << "start (" << fmt(start.x) << ", " << fmt(start.y) << ") and goal (" << fmt(goal.x)
-    << ", " << fmt(goal.y) << ") lie in different free components: the "
+  m << "start (" << fmt(start.x) << ", " << fmt(start.y) << ") and goal (" << fmt(goal.x) << ", "
+    << fmt(goal.y) << ") lie in different free components: the "
     << (enclosed_is_goal ? "goal" : "start") << " (" << fmt(p.x) << ", " << fmt(p.y)
     << ") is enclosed by a chain of " << ids.size() << " overlapping circles (ids ";
   const std::size_t shown = std::min<std::size_t>(ids.size(), 12);
@@ -312,15 +311,14 @@ std::int64_t attachCell(Lattice& lat, Vec2 p) {
 
 /// 16-neighbourhood: 8 king moves and 8 knight moves (metric error <= 2.7 % instead of the
 /// 8 % of an 8-neighbourhood, which matters for picking the right homotopy class).
-constexpr int kMoves[16][2] = {{1, 0},  {-1, 0}, {0, 1},  {0, -1}, {1, 1},   {1, -1},
-                               {-1, 1}, {-1, -1}, {2, 1}, {1, 2},  {-1, 2},  {-2, 1},
+constexpr int kMoves[16][2] = {{1, 0},   {-1, 0},  {0, 1},  {0, -1}, {1, 1},  {1, -1},
+                               {-1, 1},  {-1, -1}, {2, 1},  {1, 2},  {-1, 2}, {-2, 1},
                                {-2, -1}, {-1, -2}, {1, -2}, {2, -1}};
 
 }  // namespace
 
-std::optional<Polyline> roadmapPath(const FreeSpaceGrid& grid, const CircleIndex& index,
-                                    Vec2 start, Vec2 goal, const StopCondition& stop,
-                                    StatusCode& stop_code) {
+std::optional<Polyline> roadmapPath(const FreeSpaceGrid& grid, const CircleIndex& index, Vec2 start,
+                                    Vec2 goal, const StopCondition& stop, StatusCode& stop_code) {
   stop_code = StatusCode::Ok;
   const std::size_t n = grid.cells();
   Lattice lat{grid, index, std::vector<std::uint8_t>(n, kUnknown)};
@@ -377,7 +375,8 @@ std::optional<Polyline> roadmapPath(const FreeSpaceGrid& grid, const CircleIndex
       if (!lat.edgeFree(i, j, kMoves[k][0], kMoves[k][1])) continue;
       gcost[m] = ng;
       parent[m] = static_cast<std::int32_t>(c);
-      open.push({ng + tuning::kLatticeHeuristicWeight * heuristic(a, b), ng, static_cast<std::uint32_t>(m)});
+      open.push({ng + tuning::kLatticeHeuristicWeight * heuristic(a, b), ng,
+                 static_cast<std::uint32_t>(m)});
     }
   }
   if (!found) return std::nullopt;

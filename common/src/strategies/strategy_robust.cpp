@@ -25,13 +25,13 @@
 #include <string>
 
 #include "hppm/common/tuning.hpp"
-#include "prepared_map_data.hpp"
-#include "strategies.hpp"
-#include "strategy_aux.hpp"
-#include "spatial_grid.hpp"
-#include "strategy_grid.hpp"
-#include "strategy_legs.hpp"
-#include "strategy_shorten.hpp"
+#include "numerics/spatial_grid.hpp"
+#include "planner/prepared_map_data.hpp"
+#include "strategies/strategies.hpp"
+#include "strategies/strategy_aux.hpp"
+#include "strategies/strategy_grid.hpp"
+#include "strategies/strategy_legs.hpp"
+#include "strategies/strategy_shorten.hpp"
 
 namespace hppm::common::detail {
 
@@ -64,8 +64,8 @@ bool exactlyFree(const CircleIndex& index, const Polyline& p) {
 
 }  // namespace
 
-PlanResult planRobust(const PreparedMap& map, const PlanRequest& request,
-                      const StopCondition& stop, TaskExecutor& executor) {
+PlanResult planRobust(const PreparedMap& map, const PlanRequest& request, const StopCondition& stop,
+                      TaskExecutor& executor) {
   PlanResult res;
   res.strategy = Strategy::Robust;
   const ConfigSpace& space = map.space();
@@ -140,8 +140,8 @@ PlanResult planRobust(const PreparedMap& map, const PlanRequest& request,
     if (at.stop_code == StatusCode::Internal) {
       return stopResult(StatusCode::Internal, "roadmap search threw");
     }
-    if (at.roadmap && (best == nullptr || polylineLength(at.corridor) <
-                                               polylineLength(best->corridor))) {
+    if (at.roadmap &&
+        (best == nullptr || polylineLength(at.corridor) < polylineLength(best->corridor))) {
       best = &at;
     }
   }
@@ -149,8 +149,8 @@ PlanResult planRobust(const PreparedMap& map, const PlanRequest& request,
   if (best == nullptr) {
     for (const Attempt& at : attempts) {
       if (at.stop_code != StatusCode::Ok) {
-        return stopResult(at.stop_code, "during the roadmap search at " +
-                                         std::to_string(at.level) + " cells per side");
+        return stopResult(at.stop_code, "during the roadmap search at " + std::to_string(at.level) +
+                                            " cells per side");
       }
     }
     if (!base_proof_done) {
@@ -161,8 +161,8 @@ PlanResult planRobust(const PreparedMap& map, const PlanRequest& request,
     }
     for (int level = attempts.back().level * 2;; level *= 2) {
       if (const StatusCode sc = stop.check(); sc != StatusCode::Ok) {
-        return stopResult(sc, "while refining the roadmap at " + std::to_string(level) +
-                               " cells per side");
+        return stopResult(
+            sc, "while refining the roadmap at " + std::to_string(level) + " cells per side");
       }
       const auto grid_ptr = mapFreeSpaceGrid(map, level);
       const FreeSpaceGrid& grid = *grid_ptr;
@@ -174,8 +174,8 @@ PlanResult planRobust(const PreparedMap& map, const PlanRequest& request,
       refined.level = level;
       refined.roadmap = roadmapPath(grid, index, a, b, stop, refined.stop_code);
       if (refined.stop_code != StatusCode::Ok) {
-        return stopResult(refined.stop_code,
-                       "during the roadmap search at " + std::to_string(level) + " cells per side");
+        return stopResult(refined.stop_code, "during the roadmap search at " +
+                                                 std::to_string(level) + " cells per side");
       }
       if (refined.roadmap) {
         refined.corridor = shortenPath(*refined.roadmap, index, stop);
@@ -213,8 +213,9 @@ PlanResult planRobust(const PreparedMap& map, const PlanRequest& request,
     const double area = std::max(space.bounds.width() * space.bounds.height(), 1e-300);
     const double density = static_cast<double>(space.circles.size()) / area;
     const double side = density > 0.0 ? std::sqrt(tuning::kLegTargetObstacles / density) : L;
-    const double leg_len = std::clamp(side / (1.0 + 2.0 * tuning::kLegMarginFactor),
-                                      tuning::kRobustMinLegLength * L, tuning::kRobustMaxLegLength * L);
+    const double leg_len =
+        std::clamp(side / (1.0 + 2.0 * tuning::kLegMarginFactor), tuning::kRobustMinLegLength * L,
+                   tuning::kRobustMaxLegLength * L);
     std::size_t i = 0;
     double acc = 0.0;
     for (std::size_t k = 1; k < rm.size(); ++k) {
@@ -234,10 +235,11 @@ PlanResult planRobust(const PreparedMap& map, const PlanRequest& request,
       LegTask t;
       t.a = rm[pc.i];
       t.b = rm[pc.j];
-      const double margin = tuning::kLegMarginFactor * distance(t.a, t.b) + tuning::kLegMarginAbs * L;
+      const double margin =
+          tuning::kLegMarginFactor * distance(t.a, t.b) + tuning::kLegMarginAbs * L;
       t.roi = legRegion(t.a, t.b, margin, space.bounds);
-      t.max_steps = request.options.max_steps != 0 ? request.options.max_steps
-                                                   : tuning::kRobustLegMaxSteps;
+      t.max_steps =
+          request.options.max_steps != 0 ? request.options.max_steps : tuning::kRobustLegMaxSteps;
       tasks.push_back(t);
     }
     const std::vector<LegOutcome> legs =
@@ -261,8 +263,8 @@ PlanResult planRobust(const PreparedMap& map, const PlanRequest& request,
       }
       pieces.emplace_back(pc.i, Polyline(rm.begin() + static_cast<std::ptrdiff_t>(pc.i),
                                          rm.begin() + static_cast<std::ptrdiff_t>(pc.j) + 1));
-      const std::string why = o.track.reason.empty() ? std::string(statusName(o.track.status))
-                                                     : o.track.reason;
+      const std::string why =
+          o.track.reason.empty() ? std::string(statusName(o.track.status)) : o.track.reason;
       res.failed_tracks.push_back(
           {o.track.points,
            o.track.status == StatusCode::Ok ? StatusCode::InvalidPath : o.track.status,

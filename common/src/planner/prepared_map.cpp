@@ -4,7 +4,7 @@
 
 #include "hppm/common/planner.hpp"
 #include "hppm/common/tuning.hpp"
-#include "prepared_map_data.hpp"
+#include "planner/prepared_map_data.hpp"
 
 namespace hppm::common {
 

@@ -5,8 +5,8 @@
 ///
 /// Symbols (map frame, grown circles):
 ///   C_i(x, y) = (x - x_i)^2 + (y - y_i)^2 - rc_i^2                  (eq. 9)
-///   FS(x, y)  = sum_i |C_i| - C_i  = sum_{C_i < 0} -2 C_i  (>= 0; 0 exactly in free space) (eq. 17)
-///   DT(x, y)  = -y + ((b - y0) / (a - x0)) (x - x0) + y0                      (eq. 18)
+///   FS(x, y)  = sum_i |C_i| - C_i  = sum_{C_i < 0} -2 C_i  (>= 0; 0 exactly in free space) (eq.
+///   17) DT(x, y)  = -y + ((b - y0) / (a - x0)) (x - x0) + y0                      (eq. 18)
 /// DT is used multiplied by (a - x0): (b - y0)(x - x0) - (a - x0)(y - y0), the same line
 /// without the division (a vertical direct path is allowed).
 
@@ -15,16 +15,16 @@
 
 #include "hppm/common/geometry.hpp"
 #include "hppm/common/map.hpp"
-#include "spatial_grid.hpp"
+#include "numerics/spatial_grid.hpp"
 
 namespace hppm::common::detail {
 
 /// Result of one Newton-Raphson run on (FS, DT) = 0.
 struct AuxPoint {
-  Vec2 p;                ///< the free point found (on DT up to rounding)
-  double t = 0.0;        ///< its position along A->B: dot(p - A, B - A) / |B - A|^2
-  Vec2 seed;             ///< the initial point on the direct path
-  int iterations = 0;    ///< Newton iterations (0: the seed was already free)
+  Vec2 p;              ///< the free point found (on DT up to rounding)
+  double t = 0.0;      ///< its position along A->B: dot(p - A, B - A) / |B - A|^2
+  Vec2 seed;           ///< the initial point on the direct path
+  int iterations = 0;  ///< Newton iterations (0: the seed was already free)
 };
 
 /// Newton-Raphson on (FS, DT) from `count` seeds spread evenly along the open segment A->B

@@ -7,7 +7,7 @@
 
 #include "hppm/common/geometry.hpp"
 #include "hppm/common/stop_condition.hpp"
-#include "spatial_grid.hpp"
+#include "numerics/spatial_grid.hpp"
 
 namespace hppm::common::detail {
 

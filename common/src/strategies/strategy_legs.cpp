@@ -1,13 +1,13 @@
-#include "strategy_legs.hpp"
+#include "strategies/strategy_legs.hpp"
 
 #include <algorithm>
 #include <chrono>
 #include <exception>
 #include <functional>
 
-#include "prepared_map_data.hpp"
-#include "repulsion.hpp"
-#include "strategy_aux.hpp"
+#include "numerics/repulsion.hpp"
+#include "planner/prepared_map_data.hpp"
+#include "strategies/strategy_aux.hpp"
 
 namespace hppm::common::detail {
 

@@ -6,8 +6,8 @@
 #include <string>
 
 #include "hppm/common/planner.hpp"
-#include "prepared_map_data.hpp"
-#include "spatial_grid.hpp"
+#include "numerics/spatial_grid.hpp"
+#include "planner/prepared_map_data.hpp"
 
 namespace hppm::common {
 namespace {

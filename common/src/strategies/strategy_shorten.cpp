@@ -1,4 +1,4 @@
-#include "strategy_shorten.hpp"
+#include "strategies/strategy_shorten.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -55,7 +55,10 @@ bool relaxVertex(Polyline& p, std::size_t k, const CircleIndex& index) {
   } else {
     for (int it = 0; it < 12; ++it) {
       const double mid = 0.5 * (lo + hi);
-      if (ok(mid)) lo = mid; else hi = mid;
+      if (ok(mid))
+        lo = mid;
+      else
+        hi = mid;
     }
   }
   if (lo <= 0.0) return false;

@@ -13,7 +13,7 @@
 #include <utility>
 #include <vector>
 
-#include "number_text.hpp"
+#include "core/number_text.hpp"
 
 namespace hppm::common {
 namespace {

@@ -31,7 +31,7 @@
 // So each term's magnitude is capped such that its own contribution to the mismatch,
 // |p| |1/(2 C(A)) - 1/(2 C(B))|, is at most kEndpointImbalance * s * |AB|. Terms that see
 // A and B alike (a wall along which both lie) are not affected. Overrides are used as given.
-#include "repulsion.hpp"
+#include "numerics/repulsion.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "strategy_aux.hpp"
+#include "strategies/strategy_aux.hpp"
 
 #include <algorithm>
 #include <cmath>

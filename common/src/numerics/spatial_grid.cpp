@@ -1,5 +1,5 @@
 // The one spatial index over circles (see spatial_grid.hpp).
-#include "spatial_grid.hpp"
+#include "numerics/spatial_grid.hpp"
 
 #include <algorithm>
 #include <cmath>

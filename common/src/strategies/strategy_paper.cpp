@@ -18,16 +18,16 @@
 #include <string>
 
 #include "hppm/common/tuning.hpp"
-#include "prepared_map_data.hpp"
-#include "strategies.hpp"
-#include "strategy_aux.hpp"
-#include "spatial_grid.hpp"
-#include "strategy_legs.hpp"
+#include "numerics/spatial_grid.hpp"
+#include "planner/prepared_map_data.hpp"
+#include "strategies/strategies.hpp"
+#include "strategies/strategy_aux.hpp"
+#include "strategies/strategy_legs.hpp"
 
 namespace hppm::common::detail {
 
-PlanResult planPaper(const PreparedMap& map, const PlanRequest& request,
-                     const StopCondition& stop, TaskExecutor& executor) {
+PlanResult planPaper(const PreparedMap& map, const PlanRequest& request, const StopCondition& stop,
+                     TaskExecutor& executor) {
   PlanResult res;
   res.strategy = Strategy::Paper;
   const ConfigSpace& space = map.space();
@@ -35,9 +35,9 @@ PlanResult planPaper(const PreparedMap& map, const PlanRequest& request,
   const Vec2 a = request.start, b = request.goal;
   const CircleIndex index = map.data().strategyIndex();
 
-  const int seeds = std::clamp(
-      static_cast<int>(std::ceil(distance(a, b) / (tuning::kPaperSeedSpacing * L))) - 1,
-      tuning::kPaperMinAux, tuning::kPaperMaxAux);
+  const int seeds =
+      std::clamp(static_cast<int>(std::ceil(distance(a, b) / (tuning::kPaperSeedSpacing * L))) - 1,
+                 tuning::kPaperMinAux, tuning::kPaperMaxAux);
   Polyline waypoints{a};
   for (const AuxPoint& ap : auxPointsNewton(index, a, b, seeds)) waypoints.push_back(ap.p);
   waypoints.push_back(b);
@@ -78,13 +78,12 @@ PlanResult planPaper(const PreparedMap& map, const PlanRequest& request,
         const double margin = var.margin_factor * distance(t.a, t.b) + tuning::kPaperMarginAbs * L;
         t.roi = segs[k].global ? space.bounds : legRegion(t.a, t.b, margin, space.bounds);
         t.repulsion_scale = var.repulsion_scale;
-        t.max_steps = request.options.max_steps != 0 ? request.options.max_steps
-                                                     : tuning::kPaperLegMaxSteps;
+        t.max_steps =
+            request.options.max_steps != 0 ? request.options.max_steps : tuning::kPaperLegMaxSteps;
         tasks.push_back(t);
       }
     }
-    const std::vector<LegOutcome> out =
-        runLegs(map, index, tasks, request.options, stop, executor);
+    const std::vector<LegOutcome> out = runLegs(map, index, tasks, request.options, stop, executor);
     for (std::size_t k = 0; k < out.size(); ++k) {
       res.steps += out[k].track.steps;
       res.submaps.push_back(legStats(task_id++, tasks[k], out[k]));
@@ -132,13 +131,13 @@ PlanResult planPaper(const PreparedMap& map, const PlanRequest& request,
       const LegOutcome& o = out[base_task];
       res.status = o.track.status == StatusCode::Ok ? StatusCode::InvalidPath : o.track.status;
       if (const StatusCode sc = stop.check(); sc != StatusCode::Ok) res.status = sc;
-      res.message = "paper: segment (" + std::to_string(sg.a.x) + ", " + std::to_string(sg.a.y) +
-                    ") -> (" + std::to_string(sg.b.x) + ", " + std::to_string(sg.b.y) +
-                    ") failed in all " + std::to_string(kVariants) +
-                    " variants (repulsion x region) after " + std::to_string(sg.depth) +
-                    " subdivisions and on the whole map; last: " +
-                    std::string(statusName(o.track.status)) +
-                    (o.track.reason.empty() ? std::string() : ": " + o.track.reason);
+      res.message =
+          "paper: segment (" + std::to_string(sg.a.x) + ", " + std::to_string(sg.a.y) + ") -> (" +
+          std::to_string(sg.b.x) + ", " + std::to_string(sg.b.y) + ") failed in all " +
+          std::to_string(kVariants) + " variants (repulsion x region) after " +
+          std::to_string(sg.depth) +
+          " subdivisions and on the whole map; last: " + std::string(statusName(o.track.status)) +
+          (o.track.reason.empty() ? std::string() : ": " + o.track.reason);
       for (std::size_t v = 0; v < task_count[k]; ++v) {
         const LegOutcome& f = out[base_task + v];
         res.failed_tracks.push_back({f.track.points, f.track.status, f.track.reason});

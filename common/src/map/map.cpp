@@ -4,7 +4,7 @@
 #include <cmath>
 #include <string>
 
-#include "number_text.hpp"
+#include "core/number_text.hpp"
 
 namespace hppm::common {
 namespace {

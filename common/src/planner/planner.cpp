@@ -6,10 +6,10 @@
 #include <exception>
 #include <string>
 
+#include "core/number_text.hpp"
 #include "hppm/common/path_validator.hpp"
-#include "number_text.hpp"
-#include "prepared_map_data.hpp"
-#include "strategies.hpp"
+#include "planner/prepared_map_data.hpp"
+#include "strategies/strategies.hpp"
 
 namespace hppm::common {
 namespace {

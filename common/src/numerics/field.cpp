@@ -12,7 +12,7 @@
 #include <utility>
 
 #include "hppm/common/tuning.hpp"
-#include "spatial_grid.hpp"
+#include "numerics/spatial_grid.hpp"
 
 // The hot loop is compiled twice (AVX2 and baseline) and picked at load time, so the build
 // stays portable (no -march=native). The clones compute bit-identical results: the loop

@@ -22,27 +22,27 @@
 
 #include "hppm/common/geometry.hpp"
 #include "hppm/common/map.hpp"
-#include "hppm/common/stop_condition.hpp"
 #include "hppm/common/planner.hpp"
-#include "spatial_grid.hpp"
+#include "hppm/common/stop_condition.hpp"
+#include "numerics/spatial_grid.hpp"
 
 namespace hppm::common::detail {
 
 /// A plain bitset over the grid cells.
 class CellBits {
-public:
+ public:
   void reset(std::size_t n) { words_.assign((n + 63) / 64, 0); }
   bool test(std::size_t i) const { return (words_[i >> 6] >> (i & 63)) & 1u; }
   void set(std::size_t i) { words_[i >> 6] |= std::uint64_t{1} << (i & 63); }
   /// Sets bits [first, last] (inclusive).
   void setRange(std::size_t first, std::size_t last);
 
-private:
+ private:
   std::vector<std::uint64_t> words_;
 };
 
 class FreeSpaceGrid {
-public:
+ public:
   /// Rasterises `space` at about `cells_per_side` cells along the longer side.
   FreeSpaceGrid(const ConfigSpace& space, int cells_per_side, double clearance);
 
@@ -64,7 +64,7 @@ public:
   bool overBlocked(std::size_t c) const { return over_.test(c); }
   bool underFree(std::size_t c) const { return !under_.test(c); }
 
-private:
+ private:
   Vec2 origin_;
   double cw_ = 1.0, ch_ = 1.0;
   int nx_ = 1, ny_ = 1;
@@ -75,8 +75,7 @@ private:
 /// The map's free-space grid at `cells_per_side` (clearance: the strategies'), built once per
 /// map and resolution on first use (std::call_once; powers of two up to 2^15 are cached,
 /// other resolutions are built on every call) and then shared by every query of the map.
-std::shared_ptr<const FreeSpaceGrid> mapFreeSpaceGrid(const PreparedMap& map,
-                                                      int cells_per_side);
+std::shared_ptr<const FreeSpaceGrid> mapFreeSpaceGrid(const PreparedMap& map, int cells_per_side);
 
 /// `compute(map.space())`, evaluated once per map (std::call_once) and then reused: the
 /// robust strategy's base roadmap resolution (a median over all radii).
@@ -96,8 +95,7 @@ SeparationProof proveSeparated(const FreeSpaceGrid& grid, const ConfigSpace& spa
 /// exactly `start` to exactly `goal` through cell centres; every segment is exactly free
 /// (checked with `index` where it leaves the cell graph). nullopt when no roadmap path exists
 /// at this resolution; Timeout/Cancelled are reported through `stop_code`.
-std::optional<Polyline> roadmapPath(const FreeSpaceGrid& grid, const CircleIndex& index,
-                                    Vec2 start, Vec2 goal, const StopCondition& stop,
-                                    StatusCode& stop_code);
+std::optional<Polyline> roadmapPath(const FreeSpaceGrid& grid, const CircleIndex& index, Vec2 start,
+                                    Vec2 goal, const StopCondition& stop, StatusCode& stop_code);
 
 }  // namespace hppm::common::detail
