@@ -29,3 +29,6 @@ target_include_directories(hppm_dds
 target_link_libraries(hppm_dds
   PUBLIC hppm::common hppm::idl Threads::Threads
   PRIVATE hppm_warnings)
+
+# ROS 2 wire types and endpoints (hppm::ros2_idl, hppm::ros2).
+add_subdirectory(ros2)
