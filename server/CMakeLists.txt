@@ -8,6 +8,7 @@ add_library(hppm_server_core STATIC
   src/job_scheduler.cpp
   src/latency_stats.cpp
   src/map_registry.cpp
+  src/map_store.cpp
   src/planner_backend.cpp
   src/rate_limiter.cpp
   src/request_id.cpp
