@@ -34,6 +34,9 @@ find_package(Threads REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(CycloneDDS REQUIRED)
+# Occupancy-grid maps: map_server YAML and PNG images (Debian libyaml-cpp-dev, libpng-dev).
+find_package(yaml-cpp REQUIRED)
+find_package(PNG REQUIRED)
 
 add_subdirectory(common)
 add_subdirectory(idl)

@@ -5,11 +5,11 @@
 set -euo pipefail
 
 build_pkgs=(cmake make g++ pkg-config git
-            nlohmann-json3-dev libspdlog-dev
+            nlohmann-json3-dev libspdlog-dev libyaml-cpp-dev libpng-dev
             cyclonedds-dev cyclonedds-tools
             libgtest-dev libgmock-dev libbenchmark-dev libompl-dev librsvg2-bin
             clang-format-14)
-runtime_pkgs=(libddsc0debian libspdlog1.10 libfmt9)
+runtime_pkgs=(libddsc0debian libspdlog1.10 libfmt9 libyaml-cpp0.7 libpng16-16)
 
 if [[ "${HPPM_DEPS:-build}" == runtime ]]; then pkgs=("${runtime_pkgs[@]}"); else pkgs=("${build_pkgs[@]}"); fi
 

@@ -22,6 +22,15 @@ add_library(hppm_common STATIC
   src/planner/planner.cpp
   # validation/: the final path check
   src/validation/path_validator.cpp
+  # grid/: occupancy grids (model, map_server YAML + PGM/PNG and MovingAI importers), the
+  # grid -> circles cover, the exact grid-side path check
+  src/grid/occupancy_grid.cpp
+  src/grid/grid_import.cpp
+  src/grid/map_image_pgm.cpp
+  src/grid/map_image_png.cpp
+  src/grid/distance_transform.cpp
+  src/grid/grid_cover.cpp
+  src/grid/grid_check.cpp
   # strategies/: direct; complex maps (section V and beyond): free-space grids, no_path
   # proof, roadmap, shortening, auxiliary points (eqs. 17-18), local confined maps, paper +
   # robust
@@ -39,6 +48,7 @@ target_include_directories(hppm_common
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
          $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+# yaml-cpp (map_server YAML) and libpng (map images): found in the top-level CMakeLists.
 target_link_libraries(hppm_common
   PUBLIC Threads::Threads
-  PRIVATE nlohmann_json::nlohmann_json hppm_warnings)
+  PRIVATE nlohmann_json::nlohmann_json yaml-cpp PNG::PNG hppm_warnings)

@@ -20,3 +20,10 @@ hppm_add_test(NAME test_strategy LABEL unit
   SOURCES test_strategy.cpp
   LIBS hppm::common nlohmann_json::nlohmann_json)
 target_include_directories(test_strategy PRIVATE ${PROJECT_SOURCE_DIR}/common/src)
+# Occupancy grids: importers, the grid -> circles cover (exact proofs), the grid-side check.
+hppm_add_test(NAME test_grid LABEL unit
+  SOURCES
+    test_grid_import.cpp
+    test_grid_cover.cpp
+    test_grid_check.cpp
+  LIBS hppm::common PNG::PNG)

@@ -200,4 +200,13 @@ inline constexpr int kPaperMaxSubdivision = 2;
 /// Step limit of one paper leg variant.
 inline constexpr std::uint32_t kPaperLegMaxSteps = 20000;
 
+// ---------------------------------------------------------------------------------------
+// Occupancy grid -> circles (grid_cover.cpp). Unlike the constants above, these are in
+// grid cells (the converter works before any normalisation).
+
+/// Coverage margin: every blocked sub-square corner lies at least this far inside a disk, so
+/// the cover stays conservative after the conversion to map coordinates (rounding there is
+/// ~1e-16 relative) and the grid-side check of circle-free paths never fails by a hair.
+inline constexpr double kCoverMarginCells = 1e-6;
+
 }  // namespace hppm::common::tuning
