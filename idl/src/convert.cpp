@@ -4,9 +4,18 @@
 #include <cstring>
 #include <string>
 
+#include "hppm/common/limits.hpp"
 #include "hppm/common/planner_options.hpp"
 
 namespace hppm::dds {
+
+// The wire bounds are defined twice by necessity (the IDL cannot include C++): here both
+// spellings must agree.
+static_assert(hppm_idl_MAX_CIRCLES == common::kMaxWireCircles);
+static_assert(hppm_idl_MAX_PATH_POINTS == common::kMaxWirePathPoints);
+static_assert(hppm_idl_MAX_SUBMAPS == common::kMaxWireSubmaps);
+static_assert(sizeof(hppm_idl_PlanRequest::map_id) == common::kMaxWireMapIdLength + 1);
+static_assert(sizeof(hppm_idl_MapUpload::map_id) == common::kMaxWireMapIdLength + 1);
 
 using common::Status;
 using common::StatusCode;

@@ -7,6 +7,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "hppm/common/limits.hpp"
+
 namespace hppm::server {
 namespace {
 
@@ -15,6 +17,10 @@ using common::StatusCode;
 using nlohmann::json;
 
 /// Thrown inside this file only, caught in parseConfig(): carries the "path: message" text.
+// The longest deadline a config may set (one hour), for limits.max_deadline_ms and
+// planner.deadline_ms.
+constexpr double kMaxConfigDeadlineMs = 3.6e6;
+
 struct ConfigError {
   std::string text;
 };
@@ -76,13 +82,13 @@ void parseLimits(const json& j, RequestLimits& l) {
   for (const auto& [key, v] : j.items()) {
     const std::string path = "limits." + key;
     if (key == "max_circles") {
-      l.max_circles = readUint(v, path, 1, 200000);
+      l.max_circles = readUint(v, path, 1, common::kMaxWireCircles);
     } else if (key == "max_path_points") {
-      l.max_path_points = readUint(v, path, 2, 1000000);
+      l.max_path_points = readUint(v, path, 2, common::kMaxWirePathPoints);
     } else if (key == "max_string_length") {
-      l.max_string_length = readUint(v, path, 1, 128);
+      l.max_string_length = readUint(v, path, 1, common::kMaxWireMapIdLength);
     } else if (key == "max_deadline_ms") {
-      l.max_deadline_ms = readDouble(v, path, 0.0, 3.6e6, true);
+      l.max_deadline_ms = readDouble(v, path, 0.0, kMaxConfigDeadlineMs, true);
     } else {
       fail(path, "unknown key", v);
     }
@@ -95,9 +101,9 @@ void parsePlanner(const json& j, common::PlannerOptions& o) {
     const std::string path = "planner." + key;
     // No "strategy": every request carries its own (the wire has no "unset" value).
     if (key == "deadline_ms") {
-      o.deadline_ms = readDouble(v, path, 0.0, 3.6e6, true);
+      o.deadline_ms = readDouble(v, path, 0.0, kMaxConfigDeadlineMs, true);
     } else if (key == "max_steps") {
-      o.max_steps = readUint(v, path, 0, 10000000);
+      o.max_steps = readUint(v, path, 0, common::kMaxStepsLimit);
     } else if (key == "obstacle_repulsion") {
       o.obstacle_repulsion = readDouble(v, path, 0.0, 1e12);
     } else if (key == "wall_repulsion") {

@@ -48,8 +48,9 @@ Status validateOptions(const PlannerOptions& o) {
   if (!std::isfinite(o.deadline_ms) || o.deadline_ms < 0.0) {
     return bad("deadline_ms", "must be finite and >= 0 (got " + numberText(o.deadline_ms) + ")");
   }
-  if (o.max_steps > 10'000'000u) {
-    return bad("max_steps", "must be <= 10000000 (got " + std::to_string(o.max_steps) + ")");
+  if (o.max_steps > kMaxStepsLimit) {
+    return bad("max_steps", "must be <= " + std::to_string(kMaxStepsLimit) + " (got " +
+                                std::to_string(o.max_steps) + ")");
   }
   if (!std::isfinite(o.obstacle_repulsion) || o.obstacle_repulsion < 0.0) {
     return bad("obstacle_repulsion",

@@ -39,6 +39,7 @@
 #include <vector>
 
 #include "hppm/common/geometry.hpp"
+#include "hppm/common/limits.hpp"
 #include "hppm/common/map.hpp"
 #include "hppm/common/plan_result.hpp"
 #include "hppm/common/planner_options.hpp"
@@ -54,7 +55,7 @@ struct ClientOptions {
   /// uploadMap, listMaps, getMap, serverStatus).
   std::chrono::milliseconds default_timeout{30000};
   /// Largest path accepted in a reply (points); a bigger reply completes as Internal.
-  std::size_t max_path_points = 1000000;
+  std::size_t max_path_points = common::kMaxWirePathPoints;
 };
 
 /// One planning query: plan on map `map_id` (version `map_version`, 0 = newest) from

@@ -24,10 +24,17 @@ std::string_view strategyName(Strategy s) noexcept;
 /// Parses a strategy name; nullopt when unknown.
 std::optional<Strategy> parseStrategy(std::string_view name) noexcept;
 
+/// The largest PlannerOptions::max_steps accepted (validateOptions; the server config's
+/// planner.max_steps has the same ceiling).
+inline constexpr std::uint32_t kMaxStepsLimit = 10'000'000;
+
 /// Options of one planning request.
 struct PlannerOptions {
   Strategy strategy = Strategy::Robust;
   /// Wall-clock budget for the whole request, milliseconds; 0 = the server's / CLI default.
+  /// plan() does not read it: the entry point that accepts the request turns it into the
+  /// deadline of the StopCondition it passes to plan(), once (StopCondition::deadlineAfter:
+  /// hppmd from the request's receipt, `hppm plan` from the query's start).
   double deadline_ms = 0.0;
   /// Maximum spherical-algorithm steps per traced curve; 0 = automatic (tuning.hpp).
   std::uint32_t max_steps = 0;
@@ -40,7 +47,7 @@ struct PlannerOptions {
 };
 
 /// Checks ranges and finiteness: deadline_ms >= 0, repulsions >= 0 and finite, initial_step
-/// in [0, 0.5], max_steps <= 10'000'000. @return Ok or InvalidOption naming the field.
+/// in [0, 0.5], max_steps <= kMaxStepsLimit. @return Ok or InvalidOption naming the field.
 Status validateOptions(const PlannerOptions& options);
 
 }  // namespace hppm::common

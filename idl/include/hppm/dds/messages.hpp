@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <string>
 
+#include "hppm/common/limits.hpp"
 #include "hppm/common/map.hpp"
 #include "hppm/common/plan_result.hpp"
 #include "hppm/common/planner.hpp"
@@ -36,10 +37,10 @@ struct ClientIdHash {
 /// tighter ones. A message over a limit converts to StatusCode::RequestTooLarge, its message
 /// naming the field, the size and the limit.
 struct Limits {
-  std::size_t max_circles = 200000;       ///< circles per map upload / map entry
-  std::size_t max_path_points = 1000000;  ///< points per plan reply path
-  std::size_t max_submaps = 4096;         ///< submap statistics per plan reply
-  std::size_t max_map_id_length = 128;    ///< bytes of a map id (IDL bound: 128)
+  std::size_t max_circles = common::kMaxWireCircles;            ///< circles per map upload / entry
+  std::size_t max_path_points = common::kMaxWirePathPoints;     ///< points per plan reply path
+  std::size_t max_submaps = common::kMaxWireSubmaps;            ///< submap statistics per reply
+  std::size_t max_map_id_length = common::kMaxWireMapIdLength;  ///< bytes of a map id
 };
 
 /// hppm/map_upload (client -> server). map.name is the map id (non-empty, <= 128 bytes).

@@ -15,7 +15,8 @@
 
 namespace hppm::server {
 
-/// Size and time limits applied to every request on receipt (all at most the IDL bounds).
+/// Size and time limits applied to every request on receipt (each at most its wire bound in
+/// hppm/common/limits.hpp).
 struct RequestLimits {
   std::uint32_t max_circles = 50000;       ///< circles in an uploaded map
   std::uint32_t max_path_points = 200000;  ///< points in a reply path (output check)
