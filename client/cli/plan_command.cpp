@@ -78,8 +78,10 @@ PlanArgs parsePlanArgs(const std::vector<std::string>& args, bool& help) {
       if (!s) throw UsageError("--strategy: expected direct, paper or robust (got '" + *v + "')");
       a.options.strategy = *s;
     } else if ((v = in.value("--deadline-ms"))) {
-      a.deadline_ms = parseDouble(*v, "--deadline-ms");
-      if (a.deadline_ms < 0) throw UsageError("--deadline-ms: must be >= 0 (got " + *v + ")");
+      a.options.deadline_ms = parseDouble(*v, "--deadline-ms");
+      if (a.options.deadline_ms < 0) {
+        throw UsageError("--deadline-ms: must be >= 0 (got " + *v + ")");
+      }
     } else if ((v = in.value("--max-steps"))) {
       a.options.max_steps =
           static_cast<std::uint32_t>(parseUnsigned(*v, "--max-steps", 0xffffffffu));
@@ -91,8 +93,8 @@ PlanArgs parsePlanArgs(const std::vector<std::string>& args, bool& help) {
       a.threads = static_cast<unsigned>(parseUnsigned(*v, "--threads", 256));
       if (a.threads == 0) throw UsageError("--threads: must be >= 1");
     } else if ((v = in.value("--timeout"))) {
-      a.timeout_ms = parseDouble(*v, "--timeout");  // seconds
-      if (*a.timeout_ms <= 0) throw UsageError("--timeout: must be > 0 seconds");
+      a.timeout_s = parseDouble(*v, "--timeout");
+      if (*a.timeout_s <= 0) throw UsageError("--timeout: must be > 0 seconds");
     } else {
       in.unknown();
     }
@@ -104,7 +106,6 @@ PlanArgs parsePlanArgs(const std::vector<std::string>& args, bool& help) {
   }
   if (!single && a.queries_file.empty()) throw UsageError("give --start and --goal, or --queries");
   if (single && !(a.start && a.goal)) throw UsageError("--start and --goal go together");
-  a.options.deadline_ms = a.deadline_ms;
   if (const Status s = validateOptions(a.options); !s) throw UsageError(s.message());
   return a;
 }

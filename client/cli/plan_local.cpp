@@ -19,33 +19,22 @@ double msSince(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
 }
 
-PlanResult planOne(const PreparedMap& map, const Query& query, const PlanArgs& args,
+// A request plan() refuses (start/goal not free, non-finite...) comes back as this query's
+// result; the batch goes on.
+PlanResult planOne(const PreparedMap& map, const Query& query, const PlannerOptions& options,
                    TaskExecutor& executor) {
   const auto t0 = Clock::now();
-  const PlanRequest request{query.start, query.goal, args.options};
+  // The query's one deadline: its budget from its start.
+  const StopCondition stop(StopCondition::deadlineAfter(t0, options.deadline_ms), CancelToken{});
   PlanResult result;
-  result.strategy = args.options.strategy;
-  // Rejected before any computation (start/goal not free, non-finite...): report it as this
-  // query's result; the batch goes on.
-  if (const Status s = validateRequest(map, request); !s) {
-    result.status = s.code();
-    result.message = s.message();
-    result.time_ms = msSince(t0);
-    return result;
-  }
-  const StopCondition stop =
-      args.deadline_ms > 0
-          ? StopCondition::after(std::chrono::duration_cast<std::chrono::nanoseconds>(
-                std::chrono::duration<double, std::milli>(args.deadline_ms)))
-          : StopCondition();
   try {
-    return plan(map, request, stop, executor);
+    return plan(map, {query.start, query.goal, options}, stop, executor);
   } catch (const std::exception& e) {  // plan() promises not to throw; a firewall anyway
-    result.status = StatusCode::Internal;
-    result.message = std::string("planner threw: ") + e.what();
+    result = failedResult({StatusCode::Internal, std::string("planner threw: ") + e.what()},
+                          options.strategy);
   } catch (...) {
-    result.status = StatusCode::Internal;
-    result.message = "planner threw a non-standard exception";
+    result = failedResult({StatusCode::Internal, "planner threw a non-standard exception"},
+                          options.strategy);
   }
   result.time_ms = msSince(t0);
   return result;
@@ -66,7 +55,7 @@ std::vector<PlanResult> planLocally(const PreparedMap& map, const std::vector<Qu
   std::vector<std::function<void()>> tasks;
   tasks.reserve(queries.size());
   for (std::size_t i = 0; i < queries.size(); ++i) {
-    tasks.push_back([&, i] { results[i] = planOne(map, queries[i], args, *executor); });
+    tasks.push_back([&, i] { results[i] = planOne(map, queries[i], args.options, *executor); });
   }
   executor->runAll(tasks);
   return results;

@@ -32,7 +32,7 @@ int runRemotePlan(const GlobalOptions& global, const PlanArgs& args) {
   }
 
   // --timeout S bounds the wait for a server; each query may in addition use its deadline.
-  const auto connect_timeout = remoteTimeout(args.timeout_ms);
+  const auto connect_timeout = remoteTimeout(args.timeout_s);
   int code = kExitOk;
   auto client = connectToServer(global, connect_timeout, "hppm plan", std::cerr, code);
   if (!client) return code;
@@ -52,8 +52,9 @@ int runRemotePlan(const GlobalOptions& global, const PlanArgs& args) {
   // All queries in flight at once; the server's workers take them in parallel. A reply may
   // take the planning deadline plus queueing; the client gives up after that plus --timeout.
   const auto per_query =
-      connect_timeout + std::chrono::milliseconds(static_cast<long long>(
-                            args.deadline_ms > 0 ? args.deadline_ms * queries.size() : 600000.0));
+      connect_timeout +
+      std::chrono::milliseconds(static_cast<long long>(
+          args.options.deadline_ms > 0 ? args.options.deadline_ms * queries.size() : 600000.0));
   // A window of requests in flight (at most half the server's queue, so a batch never
   // fills the queue by itself), answered in any order, collected in query order. A Busy
   // answer (the queue is full because of other clients) is retried after a short pause.

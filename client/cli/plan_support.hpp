@@ -29,12 +29,12 @@ struct PlanArgs {
   std::string queries_file;           ///< --queries FILE
   bool json = false;                  ///< --json: one map-v1 path result per line
   std::string svg_file;               ///< --svg FILE (empty: no picture)
-  common::PlannerOptions options;     ///< strategy, steps, repulsions; deadline_ms filled in
-  /// Per-query wall-clock budget, ms; 0 = unlimited. Also copied to options.deadline_ms.
-  double deadline_ms = kDefaultDeadlineMs;
+  /// Strategy, steps, repulsions, and deadline_ms (--deadline-ms: the per-query wall-clock
+  /// budget in ms, 0 = unlimited), which the query's deadline is computed from once.
+  common::PlannerOptions options{.deadline_ms = kDefaultDeadlineMs};
   unsigned threads = 1;  ///< --threads: local planning threads (>= 1)
-  /// --timeout S (remote only): SECONDS, despite the historical name; see remote_support.hpp.
-  std::optional<double> timeout_ms;
+  /// --timeout S (remote only), seconds: bounds the wait for a server; see remote_support.hpp.
+  std::optional<double> timeout_s;
 };
 
 /// Plans every query on the prepared map with `threads` local threads: queries run in

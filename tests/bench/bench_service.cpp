@@ -135,6 +135,11 @@ Service& service(std::uint32_t domain, unsigned workers) {
 
 double g_throughput_1worker = 0.0;
 
+// The in-process baseline runs with the same budget hppmd gives each request.
+StopCondition budgetStop() {
+  return {StopCondition::deadlineAfter(Clock::now(), benchOptions().deadline_ms), {}};
+}
+
 void BM_InProcess(benchmark::State& state, const std::string& name) {
   const Scenario& s = scenario(name);
   const Query& q = s.queries.front();
@@ -142,7 +147,7 @@ void BM_InProcess(benchmark::State& state, const std::string& name) {
   std::vector<double> times;
   for (auto _ : state) {
     const auto t0 = Clock::now();
-    PlanResult r = plan(*s.prepared, {q.start, q.goal, benchOptions()}, StopCondition{}, exec);
+    PlanResult r = plan(*s.prepared, {q.start, q.goal, benchOptions()}, budgetStop(), exec);
     times.push_back(ms(Clock::now() - t0));
     if (r.status != StatusCode::Ok) state.SkipWithError("in-process plan not ok");
     benchmark::DoNotOptimize(r);
@@ -160,7 +165,7 @@ void BM_RoundTrip(benchmark::State& state, const std::string& name) {
   std::vector<double> remote, local, diff;
   for (auto _ : state) {
     const auto t0 = Clock::now();
-    PlanResult a = plan(*s.prepared, {q.start, q.goal, benchOptions()}, StopCondition{}, exec);
+    PlanResult a = plan(*s.prepared, {q.start, q.goal, benchOptions()}, budgetStop(), exec);
     const auto t1 = Clock::now();
     PlanResult r = svc.client->plan({name, 0, q.start, q.goal, benchOptions()}, 60s);
     const auto t2 = Clock::now();

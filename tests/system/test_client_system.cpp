@@ -70,8 +70,13 @@ std::vector<PlanResult> planLocally(const hppm::common::Map& map,
   if (!prepared) return out;
   hppm::common::InlineExecutor inline_exec;
   for (const auto& q : queries) {
-    out.push_back(hppm::common::plan(*prepared.value(), {q.start, q.goal, fixedOptions()},
-                                     hppm::common::StopCondition{}, inline_exec));
+    const auto options = fixedOptions();
+    const hppm::common::StopCondition stop(
+        hppm::common::StopCondition::deadlineAfter(std::chrono::steady_clock::now(),
+                                                   options.deadline_ms),
+        {});
+    out.push_back(
+        hppm::common::plan(*prepared.value(), {q.start, q.goal, options}, stop, inline_exec));
   }
   return out;
 }

@@ -67,14 +67,12 @@ PlanResult plan(const PreparedMap& map, const PlanRequest& request, const StopCo
   res.strategy = request.options.strategy;
   try {
     if (Status s = validateRequest(map, request); !s) {
-      res.status = s.code();
-      res.message = s.message();
+      res = failedResult(s, request.options.strategy);
     } else if (request.start == request.goal) {
       res.status = StatusCode::Ok;
       res.path = {request.start, request.goal};
     } else {
-      const StopCondition st = detail::requestStop(stop, request.options);
-      res = dispatch(map, request, st, executor);
+      res = dispatch(map, request, stop, executor);
     }
     if (res.status == StatusCode::Ok) {
       // Never return an invalid path: independent validation of whatever the strategy made.
@@ -88,15 +86,11 @@ PlanResult plan(const PreparedMap& map, const PlanRequest& request, const StopCo
       res.path.clear();
     }
   } catch (const std::exception& e) {
-    res = PlanResult{};
-    res.strategy = request.options.strategy;
-    res.status = StatusCode::Internal;
-    res.message = std::string("internal error: ") + e.what();
+    res = failedResult({StatusCode::Internal, std::string("internal error: ") + e.what()},
+                       request.options.strategy);
   } catch (...) {
-    res = PlanResult{};
-    res.strategy = request.options.strategy;
-    res.status = StatusCode::Internal;
-    res.message = "internal error: unknown exception";
+    res = failedResult({StatusCode::Internal, "internal error: unknown exception"},
+                       request.options.strategy);
   }
   res.length = res.status == StatusCode::Ok ? polylineLength(res.path) : 0.0;
   res.time_ms =

@@ -30,7 +30,4 @@ TrackResult traceLeg(const PreparedMap& map, Vec2 a, Vec2 b, std::span<const Cir
                      const Bounds* confine_norm, const PlannerOptions& options,
                      const StopCondition& stop);
 
-/// The StopCondition of a request: the caller's, tightened by options.deadline_ms.
-StopCondition requestStop(const StopCondition& stop, const PlannerOptions& options);
-
 }  // namespace hppm::common::detail

@@ -38,17 +38,6 @@ TrackResult traceLeg(const PreparedMap& map, Vec2 a, Vec2 b, std::span<const Cir
   return tr;
 }
 
-StopCondition requestStop(const StopCondition& stop, const PlannerOptions& options) {
-  if (!(options.deadline_ms > 0.0)) return stop;
-  const auto budget = std::chrono::duration_cast<StopCondition::Clock::duration>(
-      std::chrono::duration<double, std::milli>(options.deadline_ms));
-  const auto now = StopCondition::Clock::now();
-  const auto mine = budget >= StopCondition::Clock::time_point::max() - now
-                        ? StopCondition::Clock::time_point::max()
-                        : now + budget;
-  return {std::min(stop.deadline(), mine), stop.token()};
-}
-
 PlanResult planDirect(const PreparedMap& map, const PlanRequest& request, const StopCondition& stop,
                       TaskExecutor& /*executor*/) {
   PlanResult res;

@@ -2,6 +2,7 @@
 // strategy on the shipped paper maps, determinism.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
 #include <string>
 
@@ -73,8 +74,26 @@ TEST(PlannerOptions, ValidateRanges) {
   o.initial_step = 0.6;
   expectBad(o, "initial_step");
   o = {};
-  o.max_steps = 10'000'001;
+  o.max_steps = kMaxStepsLimit + 1;
   expectBad(o, "max_steps");
+  o.max_steps = kMaxStepsLimit;
+  EXPECT_TRUE(validateOptions(o).isOk());
+}
+
+TEST(StopCondition, DeadlineAfterABudget) {
+  using Clock = StopCondition::Clock;
+  const Clock::time_point t0(std::chrono::seconds(100));
+  EXPECT_EQ(StopCondition::deadlineAfter(t0, 250.0), t0 + std::chrono::milliseconds(250));
+  EXPECT_EQ(StopCondition::deadlineAfter(t0, 0.5), t0 + std::chrono::microseconds(500));
+  // No budget, a meaningless one, or one beyond any clock: no deadline.
+  for (double none : {0.0, -5.0, static_cast<double>(NAN), 1e300, static_cast<double>(INFINITY)}) {
+    EXPECT_EQ(StopCondition::deadlineAfter(t0, none), Clock::time_point::max()) << none;
+  }
+  const StopCondition past(
+      StopCondition::deadlineAfter(Clock::now() - std::chrono::seconds(1), 1.0), {});
+  EXPECT_EQ(past.check(), StatusCode::Timeout);
+  EXPECT_EQ(StopCondition(StopCondition::deadlineAfter(Clock::now(), 0.0), {}).check(),
+            StatusCode::Ok);
 }
 
 TEST(Planner, ValidateRequestNamesTheProblem) {

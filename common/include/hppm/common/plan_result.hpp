@@ -45,4 +45,14 @@ struct PlanResult {
   std::vector<FailedTrack> failed_tracks;
 };
 
+/// A result without a path: status and message from `why` (not Ok), the strategy that was
+/// asked for, nothing else. The one place a refusal becomes a PlanResult.
+inline PlanResult failedResult(const Status& why, Strategy strategy) {
+  PlanResult r;
+  r.status = why.code();
+  r.message = why.message();
+  r.strategy = strategy;
+  return r;
+}
+
 }  // namespace hppm::common

@@ -58,8 +58,9 @@ Status validateRequest(const PreparedMap& map, const PlanRequest& request);
 
 /// Plans a path. Never throws; never returns an invalid path: an Ok result's path starts
 /// exactly at request.start, ends exactly at request.goal and passes validatePath().
-/// Submap tasks run on `executor`; `stop` (and options.deadline_ms) is polled between
-/// tracker steps, grid searches and tasks (Timeout / Cancelled). A path already complete and
+/// Submap tasks run on `executor`; `stop` is polled between tracker steps, grid searches and
+/// tasks (Timeout / Cancelled). The deadline is `stop`'s alone: options.deadline_ms is not
+/// read here (the caller turns it into `stop`, see PlannerOptions). A path already complete and
 /// valid when a poll would have fired is returned Ok rather than discarded, so a result may
 /// arrive up to one polling interval (well under a millisecond of work) past the deadline.
 /// Deterministic: the same map, request and options give a bit-identical path whatever the

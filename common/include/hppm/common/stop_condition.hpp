@@ -37,6 +37,20 @@ class StopCondition {
     return {Clock::now() + timeout, std::move(token)};
   }
 
+  /// A request's budget turned into its deadline: the instant `budget_ms` milliseconds after
+  /// `from` (PlannerOptions::deadline_ms; the entry point that accepts a request calls this
+  /// once: hppmd at receipt, `hppm plan` at the query's start). A budget that is not > 0
+  /// (0 = none, NaN) or too large to represent gives time_point::max(): no deadline.
+  static Clock::time_point deadlineAfter(Clock::time_point from, double budget_ms) noexcept {
+    using Ms = std::chrono::duration<double, std::milli>;
+    if (!(budget_ms > 0.0)) return Clock::time_point::max();
+    // Within half the representable room the conversion to ticks cannot overflow; beyond it
+    // (centuries) the deadline is as good as none.
+    const double room_ms = std::chrono::duration_cast<Ms>(Clock::time_point::max() - from).count();
+    if (!(budget_ms < 0.5 * room_ms)) return Clock::time_point::max();
+    return from + std::chrono::duration_cast<Clock::duration>(Ms(budget_ms));
+  }
+
   Clock::time_point deadline() const noexcept { return deadline_; }
   const CancelToken& token() const noexcept { return token_; }
 
