@@ -1,6 +1,7 @@
 # hppm::server (hppm_server_core): config, map registry, intake, job scheduler on the
 # worker pool, planner backends, lifecycle. hppmd: main.cpp only (Nav2's <exe>_core pattern).
 add_library(hppm_server_core STATIC
+  src/admission.cpp
   src/config.cpp
   src/daemon.cpp
   src/dedupe_window.cpp

@@ -4,7 +4,6 @@
 #include <exception>
 #include <sstream>
 
-#include "hppm/common/path_validator.hpp"
 #include "hppm/common/planner.hpp"
 #include "hppm/server/rate_limiter.hpp"
 
@@ -30,7 +29,7 @@ bool finite(common::Vec2 p) {
 }  // namespace
 
 common::Status checkOutput(const PlanResult& result, const common::PlanRequest& request,
-                           std::uint32_t max_path_points, const common::PreparedMap* map) {
+                           std::uint32_t max_path_points) {
   if (!knownCode(result.status)) {
     return {StatusCode::Internal, "planner returned unknown status code " +
                                       std::to_string(static_cast<unsigned>(result.status))};
@@ -61,13 +60,6 @@ common::Status checkOutput(const PlanResult& result, const common::PlanRequest& 
     s << "length " << result.length << " differs from the path's length " << len;
     return {StatusCode::InvalidPath, s.str()};
   }
-  // Independent of the planner's own validation: the daemon sends no path it has not seen
-  // to be collision-free on the map the request named.
-  if (map) {
-    if (auto st = common::validatePath(*map, path, request.start, request.goal); !st) {
-      return {StatusCode::InvalidPath, st.message()};
-    }
-  }
   return Status::ok();
 }
 
@@ -83,19 +75,15 @@ common::PlanResult runJob(PlannerBackend& backend, const PlanJob& job,
   } catch (...) {
     failure = "planner threw a non-standard exception";
   }
+  const common::Strategy strategy = job.request.options.strategy;
   try {
     if (failure.empty()) {
-      if (auto st = checkOutput(result, job.request, max_path_points, job.map.get()); !st) {
+      if (Status st = checkOutput(result, job.request, max_path_points); !st) {
         failure = "output check failed: " + st.message();
-        const auto code = st.code();
-        result = PlanResult{};
-        result.status = code;
-        result.message = st.message();
+        result = common::failedResult(st, strategy);
       }
     } else {
-      result = PlanResult{};
-      result.status = StatusCode::Internal;
-      result.message = failure;
+      result = common::failedResult({StatusCode::Internal, failure}, strategy);
     }
     if (result.status != StatusCode::Ok) {
       result.path.clear();

@@ -8,6 +8,7 @@
 #include <string>
 #include <thread>
 
+#include "hppm/common/limits.hpp"
 #include "hppm/common/planner.hpp"
 
 namespace hppm::server {
@@ -22,10 +23,8 @@ bool PlannerBackend::servesWithoutMap(std::string_view) const noexcept {
 PlanResult CorePlannerBackend::plan(const PlanJob& job, const common::StopCondition& stop,
                                     common::TaskExecutor& executor) {
   if (!job.map) {
-    PlanResult r;
-    r.status = StatusCode::Internal;
-    r.message = "job has no prepared map";
-    return r;
+    return common::failedResult({StatusCode::Internal, "job has no prepared map"},
+                                job.request.options.strategy);
   }
   return common::plan(*job.map, job.request, stop, executor);
 }
@@ -69,6 +68,11 @@ PlanResult straightOk(const PlanJob& job, std::string message) {
   return r;
 }
 
+PlanResult unknownFault(const PlanJob& job) {
+  return common::failedResult({StatusCode::InvalidRequest, "unknown fault \"" + job.map_id + "\""},
+                              job.request.options.strategy);
+}
+
 }  // namespace
 
 PlanResult FaultInjectingBackend::plan(const PlanJob& job, const common::StopCondition& stop,
@@ -89,7 +93,7 @@ PlanResult FaultInjectingBackend::plan(const PlanJob& job, const common::StopCon
   }
   if (fault == "huge-path") {
     r = straightOk(job, "");
-    constexpr std::size_t kPoints = 1000001;  // one more than the IDL bound allows
+    constexpr std::size_t kPoints = common::kMaxWirePathPoints + 1;  // over the wire bound
     common::Polyline path(kPoints);
     for (std::size_t i = 0; i < kPoints; ++i) {
       const double t = static_cast<double>(i) / static_cast<double>(kPoints - 1);
@@ -107,16 +111,14 @@ PlanResult FaultInjectingBackend::plan(const PlanJob& job, const common::StopCon
     const auto digits = fault.substr(kSleep.size());
     const auto [ptr, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), ms);
     if (digits.empty() || ec != std::errc() || ptr != digits.data() + digits.size()) {
-      r.status = StatusCode::InvalidRequest;
-      r.message = "unknown fault \"" + job.map_id + "\"";
-      return r;
+      return unknownFault(job);
     }
     const auto until = started + std::chrono::milliseconds(ms);
     while (std::chrono::steady_clock::now() < until) {
       if (const auto c = stop.check(); c != StatusCode::Ok) {
-        r.status = c;
-        r.message = std::string("injected sleep stopped: ") + std::string(common::statusName(c));
-        return r;
+        return common::failedResult(
+            {c, std::string("injected sleep stopped: ") + std::string(common::statusName(c))},
+            job.request.options.strategy);
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(1));
     }
@@ -125,15 +127,10 @@ PlanResult FaultInjectingBackend::plan(const PlanJob& job, const common::StopCon
     return r;
   }
   StatusCode code{};
-  if (!parseStatusCode(fault, code)) {
-    r.status = StatusCode::InvalidRequest;
-    r.message = "unknown fault \"" + job.map_id + "\"";
-    return r;
-  }
+  if (!parseStatusCode(fault, code)) return unknownFault(job);
   if (code == StatusCode::Ok) return straightOk(job, "");
-  r.status = code;
-  r.message = "injected fault: " + std::string(common::statusName(code));
-  return r;
+  return common::failedResult({code, "injected fault: " + std::string(common::statusName(code))},
+                              job.request.options.strategy);
 }
 
 }  // namespace hppm::server

@@ -13,6 +13,7 @@
 #include "hppm/common/planner.hpp"
 #include "hppm/common/worker_pool.hpp"
 #include "hppm/dds/entities.hpp"
+#include "hppm/server/admission.hpp"
 #include "hppm/server/dedupe_window.hpp"
 #include "hppm/server/job_scheduler.hpp"
 #include "hppm/server/latency_stats.hpp"
@@ -128,41 +129,33 @@ struct Server::Impl {
 
   // --- replies -------------------------------------------------------------------------
 
-  void sendReply(const dds::PlanRequestMsg& req, PlanResult&& result, double total_ms,
-                 std::uint32_t map_version) {
+  /// Replies to request `id`: the reply's key is the request's (client id, seq).
+  void sendReply(const RequestId& id, const std::string& map_id, std::uint32_t map_version,
+                 PlanResult&& result, double total_ms) {
     dds::PlanReplyMsg reply;
-    reply.client_id = req.client_id;
-    reply.seq = req.seq;
-    reply.map_id = req.map_id;
+    reply.client_id = id.client;
+    reply.seq = id.seq;
+    reply.map_id = map_id;
     reply.map_version = map_version;
     reply.total_time_ms = total_ms;
     reply.result = std::move(result);
-    writeReply(reply);
-  }
-
-  void writeReply(const dds::PlanReplyMsg& reply) {
-    const auto st = replies.write(reply);
-    if (!st) {
-      const RequestId id{reply.client_id, reply.seq};
+    if (const auto st = replies.write(reply); !st) {
       errors.error("req " + id.toString() + ": reply write failed: " + st.toString());
     }
   }
 
   /// A request refused at intake (never queued).
-  void reject(const dds::PlanRequestMsg& req, const Status& why, Clock::time_point received) {
+  void reject(const ReceivedRequest& req, const Status& why) {
     ++rejected;
     if (why.code() == StatusCode::Busy) ++busy;
-    const RequestId id{req.client_id, req.seq};
-    rejects.info("req " + id.toString() + " map '" + req.map_id + "': rejected " + why.toString());
-    PlanResult r;
-    r.status = why.code();
-    r.message = why.message();
-    r.strategy = req.request.options.strategy;
-    sendReply(req, std::move(r), msSince(received), 0);
+    rejects.info("req " + req.id.toString() + " map '" + req.map_id + "': rejected " +
+                 why.toString());
+    sendReply(req.id, req.map_id, 0, common::failedResult(why, req.request.options.strategy),
+              msSince(req.received));
   }
 
   /// Called on a worker thread with an accepted job's checked result.
-  void jobDone(const PlanJob& job, PlanResult&& result, const dds::PlanRequestMsg& req) {
+  void jobDone(const PlanJob& job, PlanResult&& result) {
     const double total_ms = msSince(job.received);
     latency.add(total_ms);
     if (result.status == StatusCode::Ok) {
@@ -177,81 +170,58 @@ struct Server::Impl {
       log->info("req {} map '{}' v{}: {} ({}), {:.2f} ms total", job.id.toString(), job.map_id,
                 job.map_version, common::statusName(result.status), result.message, total_ms);
     }
-    sendReply(req, std::move(result), total_ms, job.map_version);
+    sendReply(job.id, job.map_id, job.map_version, std::move(result), total_ms);
   }
 
   // --- intake ----------------------------------------------------------------------------
 
   void takeRequests() {
     for (auto& in : requests.take(kTakeBatch)) {
-      const auto received = Clock::now();
-      const RequestId id{in.msg.client_id, in.msg.seq};
-      if (!plan_dedupe.firstTime(id)) {
+      ReceivedRequest req{{in.msg.client_id, in.msg.seq},
+                          std::move(in.msg.map_id),
+                          in.msg.map_version,
+                          std::move(in.msg.request),
+                          Clock::now()};
+      if (!plan_dedupe.firstTime(req.id)) {
         ++duplicates;
-        log->debug("req {}: duplicate ignored (already answered or in progress)", id.toString());
+        log->debug("req {}: duplicate ignored (already answered or in progress)",
+                   req.id.toString());
         continue;
       }
       if (!in.status) {
         ++dropped;
-        errors.warn("req " + id.toString() + ": malformed sample dropped: " + in.status.toString());
-        reject(in.msg, in.status, received);
+        errors.warn("req " + req.id.toString() +
+                    ": malformed sample dropped: " + in.status.toString());
+        reject(req, in.status);
         continue;
       }
-      intakeOne(in.msg, received);
+      intakeOne(std::move(req));
     }
   }
 
-  void intakeOne(const dds::PlanRequestMsg& req, Clock::time_point received) {
-    const RequestId id{req.client_id, req.seq};
+  void intakeOne(ReceivedRequest req) {
     if (shutting_down.load()) {
-      reject(req, {StatusCode::ShuttingDown, "server is shutting down"}, received);
+      reject(req, {StatusCode::ShuttingDown, "server is shutting down"});
       return;
     }
-    PlanJob job;
-    job.id = id;
-    job.map_id = req.map_id;
-    job.request = req.request;
-    job.received = received;
-    if (!backend->servesWithoutMap(req.map_id)) {
-      auto found = registry.find(req.map_id, req.map_version);
-      if (!found) {
-        reject(req, found.status(), received);
-        return;
-      }
-      job.map = found.value().map;
-      job.map_version = found.value().version;
+    common::Result<PlanJob> admitted = admit(req, config, registry, *backend);
+    if (!admitted) {
+      reject(req, admitted.status());
+      return;
     }
-    // Server defaults for the fields the request leaves 0; the deadline is capped.
-    auto& o = job.request.options;
-    const auto& d = config.planner;
-    if (o.deadline_ms <= 0.0) o.deadline_ms = d.deadline_ms;
-    o.deadline_ms = std::min(o.deadline_ms, config.limits.max_deadline_ms);
-    if (o.max_steps == 0) o.max_steps = d.max_steps;
-    if (o.obstacle_repulsion == 0.0) o.obstacle_repulsion = d.obstacle_repulsion;
-    if (o.wall_repulsion == 0.0) o.wall_repulsion = d.wall_repulsion;
-    if (o.initial_step == 0.0) o.initial_step = d.initial_step;
-    if (job.map) {
-      if (auto st = common::validateRequest(*job.map, job.request); !st) {
-        reject(req, st, received);
-        return;
-      }
-    }
-    job.deadline = received + std::chrono::duration_cast<Clock::duration>(
-                                  std::chrono::duration<double, std::milli>(o.deadline_ms));
-    log->debug("req {} map '{}' v{}: accepted, deadline {:.0f} ms, queue {}/{}", id.toString(),
-               job.map_id, job.map_version, o.deadline_ms, scheduler->queued(),
+    PlanJob& job = admitted.value();
+    log->debug("req {} map '{}' v{}: accepted, deadline {:.0f} ms, queue {}/{}", job.id.toString(),
+               job.map_id, job.map_version, job.request.options.deadline_ms, scheduler->queued(),
                scheduler->capacity());
     switch (scheduler->submit(std::move(job))) {
       case JobScheduler::Admission::Accepted:
         break;
       case JobScheduler::Admission::Busy:
-        reject(req,
-               {StatusCode::Busy,
-                "request queue full (" + std::to_string(scheduler->capacity()) + " waiting)"},
-               received);
+        reject(req, {StatusCode::Busy,
+                     "request queue full (" + std::to_string(scheduler->capacity()) + " waiting)"});
         break;
       case JobScheduler::Admission::ShuttingDown:
-        reject(req, {StatusCode::ShuttingDown, "server is shutting down"}, received);
+        reject(req, {StatusCode::ShuttingDown, "server is shutting down"});
         break;
     }
   }
@@ -376,18 +346,11 @@ common::Result<std::unique_ptr<Server>> Server::create(const ServerConfig& confi
   s.backend = std::move(backend);
   s.pool = std::make_unique<common::WorkerPool>(config.workers);
   common::WorkerPool* pool = s.pool.get();
-  // The reply's key fields and map id come from the job itself.
+  // Replies are keyed by the job's request id.
   s.scheduler = std::make_unique<JobScheduler>(
       [pool](std::function<void()> task) { pool->post(std::move(task)); }, *pool,
       config.queue_capacity, *s.backend, config.limits.max_path_points,
-      [&s](const PlanJob& job, PlanResult&& result) {
-        dds::PlanRequestMsg req;
-        req.client_id = job.id.client;
-        req.seq = job.id.seq;
-        req.map_id = job.map_id;
-        req.request = job.request;
-        s.jobDone(job, std::move(result), req);
-      },
+      [&s](const PlanJob& job, PlanResult&& result) { s.jobDone(job, std::move(result)); },
       &s.errors);
 
   if (!config.map_dir.empty()) {

@@ -1,7 +1,7 @@
 # tests/unit/server: the DDS-free parts of hppm::server (config, registry, queue, scheduler,
-# dedupe, rate limiter, backends, job runner). No DDS entity is created here.
+# dedupe, rate limiter, backends, job runner, admission). No DDS entity is created here.
 hppm_add_test(NAME test_server LABEL unit
-  SOURCES test_config.cpp test_map_registry.cpp test_queue_and_dedupe.cpp
+  SOURCES test_admission.cpp test_config.cpp test_map_registry.cpp test_queue_and_dedupe.cpp
           test_rate_limiter.cpp test_job_runner.cpp test_job_scheduler.cpp
           test_map_store.cpp
   LIBS hppm::server hppm::common)

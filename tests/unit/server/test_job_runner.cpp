@@ -7,6 +7,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "hppm/common/path_validator.hpp"
 #include "hppm/common/task_executor.hpp"
 #include "hppm/server/job_runner.hpp"
 #include "hppm/server/rate_limiter.hpp"
@@ -189,7 +190,8 @@ TEST(FaultBackend, InjectsEveryCodeAndDelegatesOtherIds) {
   EXPECT_EQ(delegated, 1);
 }
 
-TEST(CheckOutput, RejectsAPathThroughAnObstacleOfTheJobsMap) {
+TEST(CheckOutput, LeavesCollisionsToTheBackend) {
+  // The output check is about form; plan() (the core backend) runs the one collision check.
   common::Map m;
   m.name = "wall";
   m.bounds = {{0, 0}, {1, 1}};
@@ -199,13 +201,12 @@ TEST(CheckOutput, RejectsAPathThroughAnObstacleOfTheJobsMap) {
   PlanJob j = job("wall");
   j.map = prepared.value();
   const auto straight = okResult(j, {j.request.start, j.request.goal});  // through the circle
-  EXPECT_TRUE(checkOutput(straight, j.request, 10));  // without the map: looks fine
-  EXPECT_EQ(checkOutput(straight, j.request, 10, j.map.get()).code(), StatusCode::InvalidPath);
-  ScriptedBackend cheats([&](const PlanJob&, const common::StopCondition&) { return straight; });
+  EXPECT_TRUE(checkOutput(straight, j.request, 10));
+  CorePlannerBackend core;
   common::InlineExecutor exec;
-  EXPECT_EQ(runJob(cheats, j, {}, exec, 10, nullptr).status, StatusCode::InvalidPath);
-  const auto around = okResult(j, {j.request.start, {0.1, 0.9}, j.request.goal});
-  EXPECT_TRUE(checkOutput(around, j.request, 10, j.map.get()));
+  const auto r = runJob(core, j, {}, exec, 100000, nullptr);
+  ASSERT_EQ(r.status, StatusCode::Ok) << r.message;
+  EXPECT_TRUE(common::validatePath(*j.map, r.path, j.request.start, j.request.goal));
 }
 
 TEST(CoreBackend, PlansOnAPreparedMap) {

@@ -18,16 +18,18 @@ class RateLimitedLog;
 /// Checks a result before it is sent. For an Ok result: at least two points, every
 /// coordinate finite, exactly request.start first and request.goal last, at most
 /// `max_path_points` points, length finite and equal to the polyline's length (1e-9
-/// relative), and, when `map` is given, the path valid on it (common::validatePath: every
-/// vertex and segment free). For any result: a known status code.
+/// relative). For any result: a known status code. Collision-freedom is not re-checked here:
+/// the backend answers for it (the core backend's plan() runs common::validatePath on the
+/// job's map before it returns Ok; the fault backend serves its ids without a map).
 /// @return Ok, InvalidPath (broken path), RequestTooLarge (too many points) or Internal
 /// (unknown status code), the message saying what failed.
-common::Status checkOutput(const common::PlanResult& result, const common::PlanRequest& request,
-                           std::uint32_t max_path_points, const common::PreparedMap* map = nullptr);
+[[nodiscard]] common::Status checkOutput(const common::PlanResult& result,
+                                         const common::PlanRequest& request,
+                                         std::uint32_t max_path_points);
 
 /// Runs `backend.plan()` for `job`, never throws. An escaped exception becomes Internal;
-/// a failed output check (on job.map when the job has one) replaces the result by the check's
-/// status (path cleared); a non-Ok result always has an empty path. `errors` (may be null) receives
+/// a failed output check replaces the result by the check's status (path cleared); a non-Ok
+/// result always has an empty path. `errors` (may be null) receives
 /// one rate-limited line per failure, carrying the request id.
 common::PlanResult runJob(PlannerBackend& backend, const PlanJob& job,
                           const common::StopCondition& stop, common::TaskExecutor& executor,

@@ -1,7 +1,7 @@
 #pragma once
 /// @file plan_job.hpp
 /// One accepted plan request as the workers see it: validated, its map resolved, its options
-/// completed with the server defaults and its deadline fixed.
+/// completed with the server defaults and its deadline fixed (admission.hpp makes it).
 
 #include <chrono>
 #include <cstdint>
@@ -23,7 +23,9 @@ struct PlanJob {
   std::shared_ptr<const common::PreparedMap> map;
   common::PlanRequest request;   ///< options completed: deadline_ms > 0, capped
   Clock::time_point received{};  ///< when the sample was taken (latency, deadline base)
-  Clock::time_point deadline{};  ///< received + request.options.deadline_ms
+  /// received + request.options.deadline_ms: the job's one deadline, fixed at admission;
+  /// the worker's StopCondition carries it to plan().
+  Clock::time_point deadline{};
 };
 
 }  // namespace hppm::server

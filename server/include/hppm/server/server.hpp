@@ -8,10 +8,11 @@
 ///   server.value()->run();                          // returns after a clean shutdown
 ///
 /// Life cycle of one plan request (intake thread): take -> wire validation (hppm::dds) ->
-/// duplicate check (answered once) -> map lookup (unknown_map / map_version_mismatch) ->
-/// options completed and capped -> validateRequest (start_not_free ...) -> bounded queue
-/// (busy when full). On a worker: plan with deadline + cancel token, catch-all to internal,
-/// output check, reply. Every accepted request gets exactly one reply, also on shutdown.
+/// duplicate check (answered once) -> admit() (admission.hpp: map lookup, options completed
+/// and capped, validateRequest, deadline fixed) -> bounded queue (busy when full). On a
+/// worker: plan with the job's deadline + cancel token, catch-all to internal, output check,
+/// reply keyed by the request id. Every accepted request gets exactly one reply, also on
+/// shutdown.
 
 #include <cstdint>
 #include <memory>
