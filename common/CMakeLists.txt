@@ -7,8 +7,10 @@ add_library(hppm_common STATIC
   src/core/geometry.cpp
   src/core/planner_options.cpp
   src/core/worker_pool.cpp
+  src/core/text.cpp
   # map/: map model, map-v1 files, SVG
   src/map/map.cpp
+  src/map/map_id.cpp
   src/map/map_io.cpp
   src/map/svg.cpp
   # numerics/: obstacle field (eqs. 8-9, 15-16), circle index, repulsion rule, homotopy +

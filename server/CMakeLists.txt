@@ -8,6 +8,7 @@ add_library(hppm_server_core STATIC
   src/job_runner.cpp
   src/job_scheduler.cpp
   src/latency_stats.cpp
+  src/log_format.cpp
   src/map_registry.cpp
   src/map_store.cpp
   src/planner_backend.cpp

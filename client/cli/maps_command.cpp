@@ -5,7 +5,9 @@
 #include "args.hpp"
 #include "command.hpp"
 #include "exit_codes.hpp"
+#include "hppm/common/map_id.hpp"
 #include "hppm/common/map_io.hpp"
+#include "hppm/common/text.hpp"
 #include "remote_support.hpp"
 
 namespace hppm::cli {
@@ -80,6 +82,13 @@ int runMaps(const GlobalOptions& global, const std::vector<std::string>& argv) {
       std::cerr << "hppm maps: error: " << map.status().message() << "\n";
       return kExitBadInput;
     }
+    // The file's name is the map id: the server would refuse an unsafe one the same way.
+    if (const common::Status s =
+            common::validateMapId(map.value().name, "name", common::StatusCode::InvalidMap);
+        !s) {
+      std::cerr << "hppm maps: error: " << operand << ": " << s.message() << "\n";
+      return kExitBadInput;
+    }
     upload = std::move(map).value();
   }
 
@@ -109,10 +118,11 @@ int runMaps(const GlobalOptions& global, const std::vector<std::string>& argv) {
       return kExitUnavailable;
     }
     for (const client::MapInfo& m : maps.value()) {
-      std::cout << m.id << "  version " << m.version << "  " << m.circles << " circles  bounds ["
-                << fmt(m.bounds.min.x) << ", " << fmt(m.bounds.min.y) << "] - ["
-                << fmt(m.bounds.max.x) << ", " << fmt(m.bounds.max.y) << "]  robot radius "
-                << fmt(m.robot_radius) << "\n";
+      // Ids come from the server: printed escaped, so no byte can drive the terminal.
+      std::cout << common::escapeNonPrintable(m.id) << "  version " << m.version << "  "
+                << m.circles << " circles  bounds [" << fmt(m.bounds.min.x) << ", "
+                << fmt(m.bounds.min.y) << "] - [" << fmt(m.bounds.max.x) << ", "
+                << fmt(m.bounds.max.y) << "]  robot radius " << fmt(m.robot_radius) << "\n";
     }
     return kExitOk;
   }

@@ -5,6 +5,7 @@
 #include "exit_codes.hpp"
 #include "hppm/common/map_io.hpp"
 #include "hppm/common/svg.hpp"
+#include "hppm/common/text.hpp"
 #include "plan_support.hpp"
 
 namespace hppm::cli {
@@ -30,7 +31,7 @@ std::string point(Vec2 p) {
 
 void printHuman(std::ostream& out, const Map& map, const std::vector<Query>& queries,
                 const std::vector<PlanResult>& results, const PlanArgs& args) {
-  out << "map " << map.name << ": " << map.circles.size() << " circles, bounds "
+  out << "map " << escapeNonPrintable(map.name) << ": " << map.circles.size() << " circles, bounds "
       << point(map.bounds.min) << " - " << point(map.bounds.max) << ", robot radius "
       << num("%g", map.robot_radius) << "; strategy " << strategyName(args.options.strategy)
       << "\n";
@@ -49,7 +50,7 @@ void printHuman(std::ostream& out, const Map& map, const std::vector<Query>& que
       out << ", " << r.path.size() << " vertices";
     }
     out << ", " << r.steps << " steps, " << num("%.3f", r.time_ms) << " ms";
-    if (!r.message.empty()) out << "\n  " << r.message;
+    if (!r.message.empty()) out << "\n  " << escapeNonPrintable(r.message);
     out << "\n";
   }
   if (results.size() > 1) {

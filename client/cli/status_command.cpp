@@ -5,6 +5,7 @@
 #include "args.hpp"
 #include "command.hpp"
 #include "exit_codes.hpp"
+#include "hppm/common/text.hpp"
 #include "remote_support.hpp"
 
 namespace hppm::cli {
@@ -86,7 +87,8 @@ int runStatus(const GlobalOptions& global, const std::vector<std::string>& argv)
               << ",\"latency_p99_ms\":" << s.latency_p99_ms
               << ",\"shutting_down\":" << (s.shutting_down ? "true" : "false") << "}\n";
   } else {
-    std::cout << "server " << s.server_id << " (hppmd " << s.version << ") on domain "
+    std::cout << "server " << common::escapeNonPrintable(s.server_id) << " (hppmd "
+              << common::escapeNonPrintable(s.version) << ") on domain "
               << global.domain.value_or(0) << (s.shutting_down ? ", shutting down" : "") << "\n"
               << "  uptime " << s.uptime_s << " s, " << s.maps_held << " maps, " << s.workers
               << " workers, queue " << s.queue_depth << "/" << s.queue_capacity << "\n"

@@ -10,6 +10,7 @@
 #include <unordered_map>
 #include <utility>
 
+#include "hppm/common/map_id.hpp"
 #include "hppm/dds/entities.hpp"
 
 namespace hppm::client {
@@ -328,10 +329,9 @@ struct Client::Impl {
     p.deadline = Clock::now() + timeout;
     p.timeout = timeout;
     p.done = std::move(done);
-    if (q.map_id.empty() || q.map_id.size() > 128) {
-      deliver(p.done,
-              failure(StatusCode::InvalidRequest, "map_id: must be 1 to 128 bytes (got " +
-                                                      std::to_string(q.map_id.size()) + ")"));
+    // The server would refuse it the same way (common::validateMapId); no round trip.
+    if (Status s = common::validateMapId(q.map_id); !s) {
+      deliver(p.done, failure(s.code(), s.message()));
       return;
     }
     bool send_now = false;
@@ -426,6 +426,8 @@ Result<std::uint32_t> Client::uploadMap(const common::Map& map) {
 
 Result<std::uint32_t> Client::uploadMap(const common::Map& map, std::chrono::milliseconds timeout) {
   Impl& m = *impl_;
+  // As the server answers an unsafe id, without waiting for one.
+  if (Status s = common::validateMapId(map.name, "map_id", StatusCode::InvalidMap); !s) return s;
   const auto deadline = Clock::now() + timeout;
   if (!m.waitAlive(deadline)) {
     return Status(StatusCode::Timeout, "no hppm server available within " + ms(timeout));

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "hppm/common/limits.hpp"
+#include "hppm/common/map_id.hpp"
 #include "hppm/common/planner_options.hpp"
 
 namespace hppm::dds {
@@ -75,15 +76,13 @@ Status getString(const char (&src)[N], const char* field, std::string& out) {
   return {};
 }
 
-Status getMapId(const char (&src)[129], const Limits& limits, const char* field, std::string& out) {
+// A map id: terminated within its bound, then the one map-id rule (common/map_id.hpp),
+// with the receiver's configured length limit. `code` for a refused id: InvalidRequest in a
+// plan request, InvalidMap for a map's own id (as the map registry answers).
+Status getMapId(const char (&src)[129], const Limits& limits, const char* field, std::string& out,
+                StatusCode code = StatusCode::InvalidRequest) {
   if (Status s = getString(src, field, out); !s) return s;
-  if (out.empty()) return invalid(field, "must not be empty");
-  if (out.size() > limits.max_map_id_length) {
-    return {StatusCode::RequestTooLarge, std::string(field) + ": " + std::to_string(out.size()) +
-                                             " bytes exceed the limit of " +
-                                             std::to_string(limits.max_map_id_length)};
-  }
-  return {};
+  return common::validateMapId(out, field, code, limits.max_map_id_length);
 }
 
 ClientId getId(const hppm_idl_ClientId& in) {
@@ -140,7 +139,9 @@ Status putMap(const common::Map& map, WireHolder<W>& out) {
 
 template <typename W>
 Status getMap(const W& in, const Limits& limits, common::Map& map) {
-  if (Status s = getMapId(in.map_id, limits, "map_id", map.name); !s) return s;
+  if (Status s = getMapId(in.map_id, limits, "map_id", map.name, StatusCode::InvalidMap); !s) {
+    return s;
+  }
   if (in.circles._length > limits.max_circles) {
     return tooLarge("circles", in.circles._length, limits.max_circles);
   }

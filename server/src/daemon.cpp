@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "hppm/server/config.hpp"
+#include "hppm/server/log_format.hpp"
 #include "hppm/server/server.hpp"
 
 #ifndef HPPM_VERSION
@@ -66,7 +67,7 @@ int daemonMain(int argc, char** argv) {
     }
 
     auto logger = spdlog::stderr_logger_mt("hppmd");
-    logger->set_pattern("[%Y-%m-%dT%H:%M:%S.%e] [%l] %v");
+    useEscapingFormat(*logger);  // client-sent text never breaks a line or reaches a tty raw
     logger->set_level(spdlog::level::from_str(config.log_level));
     logger->flush_on(spdlog::level::info);
     // A failing sink must never take the daemon down (spdlog's error handler).

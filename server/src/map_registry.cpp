@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <filesystem>
 
+#include "hppm/common/map_id.hpp"
 #include "hppm/common/map_io.hpp"
 
 namespace hppm::server {
@@ -16,11 +17,8 @@ MapRegistry::MapRegistry(std::size_t versions_kept, std::size_t max_maps, std::u
       max_circles_(max_circles) {}
 
 common::Result<MapVersion> MapRegistry::add(common::Map map, std::uint32_t version) {
-  if (map.name.empty()) return Status{StatusCode::InvalidMap, "name: must not be empty"};
-  if (map.name.size() > 128) {
-    return Status{StatusCode::RequestTooLarge,
-                  "name: at most 128 bytes (got " + std::to_string(map.name.size()) + ")"};
-  }
+  // The map's name is its id: the one map-id rule, for uploads, preloaded files and ROS maps.
+  if (Status s = common::validateMapId(map.name, "name", StatusCode::InvalidMap); !s) return s;
   if (map.circles.size() > max_circles_) {
     return Status{StatusCode::RequestTooLarge, "circles: at most " + std::to_string(max_circles_) +
                                                    " allowed (got " +

@@ -209,6 +209,36 @@ TEST(Cli, BadQueriesFileExits3) {
   EXPECT_TRUE(r.out.empty());
 }
 
+TEST(Cli, HostileFilesAreRefusedWithinTheirLimits) {
+  // 5 MB of '[' (it took 708 MB and 5.7 s when the whole DOM was built first).
+  std::string path = writeTemp("deep.map.json", std::string(5u << 20, '['));
+  CliRun r = hppm({"plan", "--local", "--map", path, "--start", "0,0", "--goal", "1,1"});
+  EXPECT_EQ(r.code, 3);
+  EXPECT_NE(r.err.find("nested deeper than 16 levels"), std::string::npos) << r.err;
+  std::remove(path.c_str());
+
+  Json doc = Json::parse(readAll(kMaps + "paper-200-s1.map.json"));
+  std::string text = doc.dump();
+  text.replace(text.find("\"robot_radius\""), 14, "\"robot_radius\":0.5,\"robot_radius\"");
+  path = writeTemp("dup.map.json", text);
+  r = hppm({"plan", "--local", "--map", path, "--start", "0,0", "--goal", "1,1"});
+  EXPECT_EQ(r.code, 3);
+  EXPECT_NE(r.err.find("robot_radius: duplicate key"), std::string::npos) << r.err;
+
+  // An unsafe map id is refused before any server is contacted.
+  doc["name"] = "../../etc/x";
+  path = writeTemp("unsafe.map.json", doc.dump());
+  r = hppm({"--domain", "80", "maps", "upload", path, "--timeout", "1"});
+  EXPECT_EQ(r.code, 3);
+  EXPECT_NE(r.err.find("name: '..' path segment not allowed"), std::string::npos) << r.err;
+  doc["name"] = "evil\n\x1b[2J";
+  path = writeTemp("escape.map.json", doc.dump());
+  r = hppm({"--domain", "80", "maps", "upload", path, "--timeout", "1"});
+  EXPECT_EQ(r.code, 3);
+  EXPECT_NE(r.err.find("byte 4 ('\\n') is not allowed"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find('\x1b'), std::string::npos) << r.err;
+}
+
 // One parseable line per query, in query order, whatever the outcome; exit 0 iff all ok.
 void checkBatch(const std::string& name, const std::string& strategy) {
   const Result<Map> map = loadMapFile(kMaps + name + ".map.json");

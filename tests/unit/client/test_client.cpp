@@ -297,7 +297,11 @@ TEST(Client, BadQueriesFailWithoutSending) {
   ASSERT_TRUE(client.connect(10s).isOk());
   PlanQuery q = query(1);
   q.map_id = std::string(200, 'x');
-  EXPECT_EQ(client.plan(q, 1s).status, StatusCode::InvalidRequest);
+  EXPECT_EQ(client.plan(q, 1s).status, StatusCode::RequestTooLarge);  // as the server answers
+  q.map_id = "../x";  // the map-id rule (common::validateMapId), before sending
+  const auto unsafe = client.plan(q, 1s);
+  EXPECT_EQ(unsafe.status, StatusCode::InvalidRequest);
+  EXPECT_EQ(unsafe.message, "map_id: '..' path segment not allowed");
   q.map_id = "m";
   q.start.x = std::nan("");
   EXPECT_EQ(client.plan(q, 5s).status, StatusCode::InvalidRequest);  // the server's verdict

@@ -5,6 +5,7 @@ hppm_add_test(NAME test_model LABEL unit
     test_status.cpp
     test_map.cpp
     test_map_io.cpp
+    test_map_id.cpp
     test_worker_pool.cpp
     test_svg.cpp
   LIBS hppm::common nlohmann_json::nlohmann_json)

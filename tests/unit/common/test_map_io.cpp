@@ -1,4 +1,5 @@
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstring>
@@ -245,6 +246,172 @@ TEST(MapFile, LoadErrorsNameThePath) {
   ASSERT_FALSE(bad);
   EXPECT_EQ(bad.status().code(), StatusCode::InvalidMap);
   EXPECT_EQ(bad.status().message(), path + ": circles[1].r: must be > 0 (got 0)");
+}
+
+// ---- DocumentLimits: bounded before anything is stored --------------------------------
+
+TEST(DocumentLimits, DeepNestingIsRefusedAtTheLimit) {
+  // 5 MB of '[' took 708 MB and 5.7 s when the whole DOM was built first.
+  const std::string deep(5u << 20, '[');
+  const Result<Map> r = parseMap(deep);
+  ASSERT_FALSE(r);
+  EXPECT_EQ(r.status().code(), StatusCode::RequestTooLarge);
+  EXPECT_EQ(r.status().message(),
+            "(document)[0][0][0][0][0][0][0][0][0][0][0][0][0][0][0][0]: nested deeper than "
+            "16 levels");
+  // Under a known key the message names the field path.
+  std::string text = baseMap().dump();
+  text.replace(text.find("\"robot_radius\":0.0"), 18,
+               "\"robot_radius\":" + std::string(20, '[') + std::string(20, ']'));
+  const Result<Map> under = parseMap(text);
+  ASSERT_FALSE(under);
+  EXPECT_EQ(under.status().code(), StatusCode::RequestTooLarge);
+  EXPECT_EQ(under.status().message().rfind("robot_radius[0][0]", 0), 0u)
+      << under.status().message();
+  // Exactly the limit is fine (an ignored key may hold nested extension data).
+  DocumentLimits limits;
+  limits.max_depth = 3;
+  EXPECT_TRUE(parseMap(baseMap().dump(), limits));
+  limits.max_depth = 2;
+  const Result<Map> shallow = parseMap(baseMap().dump(), limits);
+  ASSERT_FALSE(shallow);
+  // (nlohmann::json dumps keys sorted: max before min)
+  EXPECT_EQ(shallow.status().message(), "bounds.max: nested deeper than 2 levels");
+}
+
+TEST(DocumentLimits, SizeIsCheckedFirst) {
+  DocumentLimits limits;
+  const std::string text = baseMap().dump();
+  limits.max_bytes = text.size();
+  EXPECT_TRUE(parseMap(text, limits));
+  limits.max_bytes = text.size() - 1;
+  const Result<Map> r = parseMap(text, limits);
+  ASSERT_FALSE(r);
+  EXPECT_EQ(r.status().code(), StatusCode::RequestTooLarge);
+  EXPECT_EQ(r.status().message(), "(document): " + std::to_string(text.size()) +
+                                      " bytes exceed the limit of " +
+                                      std::to_string(text.size() - 1) + " bytes");
+}
+
+TEST(DocumentLimits, FilesOverTheLimitAreNotRead) {
+  const std::string path = ::testing::TempDir() + "big-" + std::to_string(::getpid()) + ".map.json";
+  const std::string text = baseMap().dump();
+  std::ofstream(path) << text;
+  DocumentLimits limits;
+  limits.max_bytes = 100;
+  const Result<Map> r = loadMapFile(path, limits);
+  ASSERT_FALSE(r);
+  EXPECT_EQ(r.status().code(), StatusCode::RequestTooLarge);
+  EXPECT_EQ(r.status().message(),
+            path + ": " + std::to_string(text.size()) + " bytes exceed the limit of 100 bytes");
+  const Result<QuerySet> q = loadQueriesFile(path, limits);
+  ASSERT_FALSE(q);
+  EXPECT_EQ(q.status().code(), StatusCode::RequestTooLarge);
+  limits.max_bytes = text.size();
+  EXPECT_TRUE(loadMapFile(path, limits));
+  std::remove(path.c_str());
+}
+
+TEST(DocumentLimits, LargeArraysAreStreamedNotHeld) {
+  // 10,000 circles with 16 held values at most: the circles never exist as a DOM.
+  Json doc = baseMap();
+  doc["circles"] = Json::array();
+  for (int i = 0; i < 10000; ++i) {
+    doc["circles"].push_back({{"x", 0.5}, {"y", 0.5}, {"r", 1e-4 * (i + 1)}, {"tag", i}});
+  }
+  DocumentLimits limits;
+  limits.max_held_values = 16;
+  const Result<Map> r = parseMap(doc.dump(), limits);
+  ASSERT_TRUE(r) << r.status().toString();
+  ASSERT_EQ(r.value().circles.size(), 10000u);
+  EXPECT_EQ(r.value().circles[9999].r, 1e-4 * 10000);
+
+  // Unknown top-level keys are skipped unstored, whatever their size.
+  doc["extension"] = Json::array();
+  for (int i = 0; i < 20000; ++i) doc["extension"].push_back({{"k", i}});
+  EXPECT_TRUE(parseMap(doc.dump(), limits));
+
+  // A known key holding far more than it should is refused, naming where.
+  Json fat = baseMap();
+  fat["bounds"]["min"] = Json::array();
+  for (int i = 0; i < 100; ++i) fat["bounds"]["min"].push_back(i);
+  const Result<Map> refused = parseMap(fat.dump(), limits);
+  ASSERT_FALSE(refused);
+  EXPECT_EQ(refused.status().code(), StatusCode::RequestTooLarge);
+  EXPECT_EQ(refused.status().message().rfind("bounds.min[", 0), 0u) << refused.status().message();
+  EXPECT_NE(refused.status().message().find("more than 16 JSON values outside the circles array"),
+            std::string::npos);
+
+  // A document whose root is a huge array still reports its type, not its size.
+  const Result<Map> root = parseMap(Json(std::vector<int>(100000, 1)).dump(), limits);
+  ASSERT_FALSE(root);
+  EXPECT_EQ(root.status().message(), "(document): expected an object (got array)");
+}
+
+TEST(DocumentLimits, QueriesAndPathsAreStreamedToo) {
+  Json doc = baseQueries();
+  doc["queries"] = Json::array();
+  for (int i = 0; i < 5000; ++i) doc["queries"].push_back({{"start", {0, i}}, {"goal", {1, 1}}});
+  DocumentLimits limits;
+  limits.max_held_values = 12;
+  const Result<QuerySet> q = parseQueries(doc.dump(), limits);
+  ASSERT_TRUE(q) << q.status().toString();
+  ASSERT_EQ(q.value().queries.size(), 5000u);
+  EXPECT_EQ(q.value().queries[4999].start, (Vec2{0.0, 4999.0}));
+
+  PlanResult pr;
+  pr.status = StatusCode::Ok;
+  for (int i = 0; i < 5000; ++i) pr.path.push_back({0.5 * i, 1.0});
+  const Result<PlanResult> back = parsePathResult(pathResultJson(pr), limits);
+  ASSERT_TRUE(back) << back.status().toString();
+  EXPECT_EQ(back.value().path, pr.path);
+}
+
+TEST(DocumentLimits, ElementErrorsKeepTheWalkOrder) {
+  // A bad circle and a bad format: the format (checked first) is reported, as before the
+  // circles were streamed; among circles the first bad one.
+  Json doc = baseMap();
+  doc["circles"][1]["r"] = "x";
+  doc["circles"][3]["r"] = "y";
+  Result<Map> r = parseMap(doc.dump());
+  ASSERT_FALSE(r);
+  EXPECT_EQ(r.status().message(), "circles[1].r: expected a number (got string)");
+  doc["format"] = "other";
+  r = parseMap(doc.dump());
+  ASSERT_FALSE(r);
+  EXPECT_EQ(r.status().message(), "format: expected \"hppm-map/1\" (got \"other\")");
+}
+
+TEST(DuplicateKeys, AreErrorsNamingTheKey) {
+  const std::string base = baseMap().dump();
+  const auto withText = [&](const std::string& from, const std::string& to) {
+    std::string t = base;
+    const auto pos = t.find(from);
+    EXPECT_NE(pos, std::string::npos) << from;
+    return t.replace(pos, from.size(), to);
+  };
+  const struct {
+    std::string text;
+    const char* message;
+  } cases[] = {
+      {withText("\"name\":\"t\"", "\"name\":\"t\",\"name\":\"u\""), "name: duplicate key"},
+      {withText("\"min\":[0.0,0.0]", "\"min\":[0.0,0.0],\"min\":[0.5,0.5]"),
+       "bounds.min: duplicate key"},
+      {withText("\"r\":0.1", "\"r\":0.1,\"r\":0.2"), "circles[1].r: duplicate key"},
+      {withText("\"circles\":[", "\"circles\":[],\"circles\":["), "circles: duplicate key"},
+      {withText("\"format\"", "\"zz\":1,\"zz\":2,\"format\""), "zz: duplicate key"},
+  };
+  for (const auto& c : cases) {
+    const Result<Map> r = parseMap(c.text);
+    ASSERT_FALSE(r) << c.text;
+    EXPECT_EQ(r.status().code(), StatusCode::InvalidMap);
+    EXPECT_EQ(r.status().message(), c.message);
+  }
+  std::string q = baseQueries().dump();
+  q.replace(q.find("\"goal\":[1,1]"), 12, "\"goal\":[1,1],\"goal\":[0,0]");
+  const Result<QuerySet> qr = parseQueries(q);
+  ASSERT_FALSE(qr);
+  EXPECT_EQ(qr.status().message(), "queries[0].goal: duplicate key");
 }
 
 const ErrorCase kQueryErrors[] = {

@@ -266,6 +266,29 @@ TEST(Convert, EmptyAndOverlongMapIds) {
   EXPECT_EQ(toWire(big, w2).code(), StatusCode::InvalidRequest);
 }
 
+TEST(Convert, UnsafeMapIdsAreRefusedOnReceipt) {
+  // The one map-id rule (common/map_id.hpp) on every received id: plan requests and uploads.
+  for (const char* id : {"../x", "/etc/passwd", "evil\nline", "esc\x1b[31m", "a//b"}) {
+    PlanRequestMsg req = someRequest();
+    req.map_id = id;
+    WireHolder<hppm_idl_PlanRequest> w;
+    ASSERT_TRUE(toWire(req, w).isOk()) << id;
+    PlanRequestMsg out;
+    const auto st = fromWire(w.sample, Limits{}, out);
+    EXPECT_EQ(st.code(), StatusCode::InvalidRequest) << id;
+    EXPECT_EQ(st.message().rfind("map_id: ", 0), 0u) << st.message();
+    EXPECT_EQ(st.message().find('\n'), std::string::npos) << st.message();
+    EXPECT_EQ(out.seq, 42u);  // still addressable for the error reply
+
+    MapUploadMsg up{someId(), 5, 0, someMap()};
+    up.map.name = id;
+    WireHolder<hppm_idl_MapUpload> wu;
+    ASSERT_TRUE(toWire(up, wu).isOk()) << id;
+    MapUploadMsg uout;
+    EXPECT_EQ(fromWire(wu.sample, Limits{}, uout).code(), StatusCode::InvalidMap) << id;
+  }
+}
+
 TEST(Convert, TooManyCirclesIsRequestTooLarge) {
   MapUploadMsg in{someId(), 1, 0, someMap()};
   WireHolder<hppm_idl_MapUpload> w;

@@ -1,4 +1,5 @@
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <atomic>
 #include <filesystem>
@@ -89,6 +90,16 @@ TEST(MapRegistry, UploadErrors) {
   ASSERT_FALSE(unnamed);
   EXPECT_EQ(unnamed.status().code(), StatusCode::InvalidMap);
 
+  // The one map-id rule (common::validateMapId): nothing unsafe is ever held.
+  for (const char* id : {"../x", "/etc/passwd", "a\nforged", "\x1b[2J", "a//b"}) {
+    auto unsafe = reg.add(smallMap(id));
+    ASSERT_FALSE(unsafe) << id;
+    EXPECT_EQ(unsafe.status().code(), StatusCode::InvalidMap) << id;
+    EXPECT_EQ(unsafe.status().message().rfind("name: ", 0), 0u) << unsafe.status().message();
+  }
+  EXPECT_EQ(reg.add(smallMap(std::string(129, 'l'))).status().code(), StatusCode::RequestTooLarge);
+  EXPECT_EQ(reg.size(), 0u);
+
   ASSERT_TRUE(reg.add(smallMap("m1")));
   ASSERT_TRUE(reg.add(smallMap("m2")));
   auto third = reg.add(smallMap("m3"));  // max_maps = 2
@@ -147,21 +158,29 @@ TEST(MapRegistry, PreloadsTheSampleMapsAndSkipsBadFiles) {
   EXPECT_TRUE(reg.find("paper-200-s1"));
   EXPECT_TRUE(reg.find("scale-20000-s1"));
 
-  const auto dir = std::filesystem::temp_directory_path() / "hppm-test-preload";
+  // Per process: ctest runs test cases in parallel, other checkouts run them too.
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("hppm-test-preload-" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   std::ofstream(dir / "a-bad.map.json") << R"({"format": "hppm-map/1", "name": "x"})";
   std::ofstream(dir / "b-good.map.json")
       << R"({"format": "hppm-map/1", "name": "good", "bounds": {"min": [0, 0], "max": [1, 1]},
             "circles": [{"x": 0.5, "y": 0.5, "r": 0.1}]})";
+  std::ofstream(dir / "c-escape.map.json")
+      << R"({"format": "hppm-map/1", "name": "../escape", "bounds": {"min": [0, 0], "max": [1, 1]},
+            "circles": []})";
   std::ofstream(dir / "ignored.json") << "{}";
   MapRegistry reg2(2, 100, 50000);
   const auto o2 = preloadMaps(reg2, dir.string());
-  ASSERT_EQ(o2.size(), 2u);
+  ASSERT_EQ(o2.size(), 3u);
   EXPECT_FALSE(o2[0].status);
   EXPECT_EQ(o2[0].status.code(), StatusCode::InvalidMap);
   EXPECT_TRUE(o2[1].status) << o2[1].status.toString();
+  EXPECT_EQ(o2[2].status.code(), StatusCode::InvalidMap);  // a file's name is an id too
+  EXPECT_EQ(o2[2].status.message(), "name: '..' path segment not allowed");
   EXPECT_EQ(reg2.size(), 1u);
   EXPECT_TRUE(reg2.find("good"));
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

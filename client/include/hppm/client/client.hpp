@@ -25,7 +25,8 @@
 ///                  connected() is true again. Also what a cleanly stopping server replies;
 ///  - Cancelled:    the Client was destroyed while the call waited;
 ///  - UnknownMap:   getMap() of an id the server does not hold;
-///  - InvalidRequest / RequestTooLarge: the request does not fit the wire types;
+///  - InvalidRequest / RequestTooLarge: the request does not fit the wire types, or its map
+///                  id breaks the map-id rule (common::validateMapId; checked before sending);
 ///  - Internal:     a DDS error, or a malformed reply (message says which field).
 /// Requests sent while no server is available wait (within their timeout) and are sent as
 /// soon as a server appears: reconnection is automatic.
@@ -120,7 +121,8 @@ class Client {
 
   /// Uploads (or replaces) a map; map.name is its id. Blocks until the server's ack.
   /// @return the version the server now holds, or the server's rejection (InvalidMap,
-  /// RequestTooLarge, ...), or Timeout.
+  /// RequestTooLarge, ...), or Timeout. An id that breaks common::validateMapId is refused
+  /// as the server would (InvalidMap / RequestTooLarge) without waiting for one.
   common::Result<std::uint32_t> uploadMap(const common::Map& map);
   common::Result<std::uint32_t> uploadMap(const common::Map& map,
                                           std::chrono::milliseconds timeout);

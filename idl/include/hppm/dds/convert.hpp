@@ -5,8 +5,10 @@
 /// pulls in Cyclone's public type headers but not dds/dds.h).
 ///
 /// fromWire rules (every rule failing returns a Status whose message names the field):
-///  - strings: NUL-terminated within the IDL bound, map ids non-empty and at most
-///    Limits::max_map_id_length bytes                         -> InvalidRequest
+///  - strings: NUL-terminated within the IDL bound              -> InvalidRequest
+///  - map ids: common::validateMapId (safe set, no '..' ...)   -> InvalidRequest
+///    (a map's own id in MapUpload / MapEntry                   -> InvalidMap)
+///    longer than Limits::max_map_id_length                    -> RequestTooLarge
 ///  - sizes: circles / path points / submaps within Limits    -> RequestTooLarge
 ///  - numbers: every double finite                             -> InvalidRequest
 ///    (maps: common::validateMap                               -> InvalidMap)

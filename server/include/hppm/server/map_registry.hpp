@@ -35,8 +35,9 @@ class MapRegistry {
   /// Validates, prepares and stores `map` under `map.name`. `version` 0 assigns the newest
   /// held + 1 (1 for a new id); an explicit version must be newer than every held one.
   /// Preparing runs outside the lock: concurrent lookups are not blocked by a big upload.
-  /// @return the stored version, or InvalidMap (validation, empty/long id), RequestTooLarge
-  /// (circles over the limit, or a new id beyond max_maps), MapVersionMismatch (version not
+  /// @return the stored version, or InvalidMap (validation, or a name that is not a valid
+  /// map id: common::validateMapId), RequestTooLarge (name over 128 bytes, circles over the
+  /// limit, or a new id beyond max_maps), MapVersionMismatch (version not
   /// newer than the held ones).
   common::Result<MapVersion> add(common::Map map, std::uint32_t version = 0);
 
