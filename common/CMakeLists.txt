@@ -33,9 +33,10 @@ add_library(hppm_common STATIC
   src/grid/distance_transform.cpp
   src/grid/grid_cover.cpp
   src/grid/grid_check.cpp
-  # strategies/: direct; complex maps (section V and beyond): free-space grids, no_path
+  # strategies/: the leg tracer every strategy uses; direct; complex maps (section V and beyond): free-space grids, no_path
   # proof, roadmap, shortening, auxiliary points (eqs. 17-18), local confined maps, paper +
   # robust
+  src/strategies/leg_tracer.cpp
   src/strategies/strategy_direct.cpp
   src/strategies/strategy_grid.cpp
   src/strategies/strategy_shorten.cpp

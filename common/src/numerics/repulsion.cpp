@@ -275,9 +275,12 @@ std::vector<SuperellipseWall> legWalls(const Bounds& rect, Vec2 a, Vec2 b,
 }
 
 ObstacleField makeLegField(std::span<const Circle> circles, const Bounds* confine, Vec2 a, Vec2 b,
-                           const RepulsionOverrides& overrides,
+                           const RepulsionOverrides& overrides, double repulsion_scale,
                            std::shared_ptr<const CircleGrid> circle_grid) {
-  const std::vector<double> p = obstacleRepulsions(circles, a, b, overrides, confine);
+  std::vector<double> p = obstacleRepulsions(circles, a, b, overrides, confine);
+  if (repulsion_scale != 1.0) {
+    for (double& v : p) v *= repulsion_scale;
+  }
   if (confine == nullptr) return ObstacleField(circles, p, {}, std::move(circle_grid));
   const std::vector<SuperellipseWall> walls = legWalls(*confine, a, b, overrides);
   return ObstacleField(circles, p, walls, std::move(circle_grid));

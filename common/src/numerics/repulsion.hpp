@@ -47,11 +47,12 @@ std::array<double, 4> wallRepulsions(const Bounds& rect, Vec2 a, Vec2 b,
 std::vector<SuperellipseWall> legWalls(const Bounds& rect, Vec2 a, Vec2 b,
                                        const RepulsionOverrides& overrides);
 
-/// The field of one leg (prefer this to assembling one by hand): the given circles with the rule's
-/// repulsions, confined by four walls around `confine` when it is given.
+/// The field of one leg (the strategies' leg tracer builds every field with it): the given
+/// circles with the rule's repulsions times `repulsion_scale`, confined by the walls of
+/// legWalls() around `confine` when it is given (no walls otherwise).
 /// `circle_grid`: a grid over exactly `circles` to share (the prepared map's), or nullptr.
 ObstacleField makeLegField(std::span<const Circle> circles, const Bounds* confine, Vec2 a, Vec2 b,
-                           const RepulsionOverrides& overrides,
+                           const RepulsionOverrides& overrides, double repulsion_scale = 1.0,
                            std::shared_ptr<const CircleGrid> circle_grid = nullptr);
 
 }  // namespace hppm::common::detail

@@ -31,15 +31,17 @@ Status checkPoint(const PreparedMap& map, Vec2 p, const char* name, StatusCode n
                           numberText(b.max.x) + "] x [" + numberText(b.min.y) + ", " +
                           numberText(b.max.y) + "] (shrunk by the robot radius)"};
   }
-  if (const std::ptrdiff_t c = map.data().grid.firstContaining(p); c >= 0) {
+  if (const std::ptrdiff_t c = detail::PreparedMapAccess::data(map).grid.firstContaining(p);
+      c >= 0) {
     return {not_free,
             where + " lies inside circles[" + std::to_string(c) + "] (grown by the robot radius)"};
   }
   return Status::ok();
 }
 
-PlanResult dispatch(const PreparedMap& map, const PlanRequest& request, const StopCondition& stop,
-                    TaskExecutor& executor) {
+PlanResult dispatch(const PreparedMap& prepared, const PlanRequest& request,
+                    const StopCondition& stop, TaskExecutor& executor) {
+  const detail::PreparedMapData& map = detail::PreparedMapAccess::data(prepared);
   switch (request.options.strategy) {
     case Strategy::Paper:
       return detail::planPaper(map, request, stop, executor);

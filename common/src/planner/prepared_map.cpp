@@ -1,33 +1,48 @@
-// PreparedMap: validated map in configuration space, normalised frame, spatial index.
+// PreparedMap: validated map in configuration space, normalised frame, circle index, caches.
+#include "hppm/common/prepared_map.hpp"
+
 #include <algorithm>
 #include <utility>
 
-#include "hppm/common/planner.hpp"
 #include "hppm/common/tuning.hpp"
 #include "planner/prepared_map_data.hpp"
+#include "strategies/strategy_grid.hpp"
 
 namespace hppm::common {
+namespace detail {
+namespace {
+
+double longerSide(const Bounds& b) {
+  return std::max(b.width(), b.height());
+}
+
+}  // namespace
+
+PreparedMapData::PreparedMapData(Map m, ConfigSpace s)
+    : map(std::move(m)),
+      space(std::move(s)),
+      origin(space.bounds.min),
+      scale(longerSide(space.bounds)),
+      strategy_clearance(tuning::kStrategyClearance * scale),
+      grid(space.circles, strategy_clearance) {
+  norm_bounds = {toNormalised(space.bounds.min), toNormalised(space.bounds.max)};
+  norm_circles.reserve(space.circles.size());
+  for (const Circle& c : space.circles) {
+    const Vec2 u = toNormalised({c.x, c.y});
+    norm_circles.push_back({u.x, u.y, c.r / scale});
+  }
+  if (!norm_circles.empty()) norm_grid = std::make_shared<const CircleGrid>(norm_circles);
+  roadmaps = std::make_unique<RoadmapCache>(space, strategy_clearance);
+}
+
+PreparedMapData::~PreparedMapData() = default;
+
+}  // namespace detail
 
 Result<std::shared_ptr<const PreparedMap>> PreparedMap::build(Map map) {
   if (Status s = validateMap(map); !s) return s;
   ConfigSpace space = toConfigSpace(map);
-  const double longer = std::max(space.bounds.width(), space.bounds.height());
-  auto data =
-      std::make_unique<detail::PreparedMapData>(space.circles, tuning::kStrategyClearance * longer);
-  data->free_space_grids = detail::makeFreeSpaceGridCache();
-  data->origin = space.bounds.min;
-  data->scale = longer;
-  data->norm_bounds = {data->toNormalised(space.bounds.min), data->toNormalised(space.bounds.max)};
-  data->norm_circles.reserve(space.circles.size());
-  for (const Circle& c : space.circles) {
-    const Vec2 u = data->toNormalised({c.x, c.y});
-    data->norm_circles.push_back({u.x, u.y, c.r / data->scale});
-  }
-  if (!data->norm_circles.empty()) {
-    data->norm_grid = std::make_shared<const detail::CircleGrid>(data->norm_circles);
-  }
-  data->map = std::move(map);
-  data->space = std::move(space);
+  auto data = std::make_unique<detail::PreparedMapData>(std::move(map), std::move(space));
   return std::shared_ptr<const PreparedMap>(new PreparedMap(std::move(data)));
 }
 

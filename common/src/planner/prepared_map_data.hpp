@@ -1,25 +1,32 @@
 #pragma once
-// What PreparedMap precomputes (private): configuration space, the normalised frame, the
-// map's one spatial index and the strategies' per-map caches. Strategies read it through
-// PreparedMap::data(). Immutable after PreparedMap::build except the lazily filled caches,
-// which are thread-safe (std::call_once); a PreparedMap is shared by concurrent queries.
+// What PreparedMap::build computes once per map (private to hppm::common): configuration
+// space, the normalised frame, the map's circle index and the strategies' per-map cache.
+// The core's own code reaches it through PreparedMapAccess: plan() unwraps the PreparedMap
+// once and hands the strategies this struct, so no strategy depends on the public façade.
+// Immutable after construction except the lazily filled cache, which is thread-safe
+// (std::call_once); a PreparedMap is shared by concurrent queries.
 
 #include <memory>
 #include <vector>
 
 #include "hppm/common/map.hpp"
+#include "hppm/common/prepared_map.hpp"
 #include "numerics/spatial_grid.hpp"
 
 namespace hppm::common::detail {
 
-/// Lazily built free-space grids per resolution (strategy_grid.cpp).
-struct FreeSpaceGridCache;
-std::shared_ptr<FreeSpaceGridCache> makeFreeSpaceGridCache();
+class RoadmapCache;  // the robust strategy's free-space grids (strategies/strategy_grid.hpp)
 
 /// Normalised frame: u = (p - origin) / scale, with origin = the shrunk bounds' min corner
 /// and scale = their longer side, so the configuration-space bounds become
 /// [0, w/scale] x [0, h/scale] inside the unit square and circles stay circles.
 struct PreparedMapData {
+  /// Prepares `space` (toConfigSpace(map) of a valid map).
+  PreparedMapData(Map map, ConfigSpace space);
+  ~PreparedMapData();
+  PreparedMapData(const PreparedMapData&) = delete;
+  PreparedMapData& operator=(const PreparedMapData&) = delete;
+
   Map map;                           ///< as given
   ConfigSpace space;                 ///< grown circles, shrunk bounds (map frame)
   Vec2 origin;                       ///< normalisation origin (map frame)
@@ -30,16 +37,14 @@ struct PreparedMapData {
   /// the shrunk bounds. The grid is padded by it.
   double strategy_clearance = 0.0;
   /// Over space.circles (map frame), padded by strategy_clearance: exact queries with
-  /// clearance 0 (validator, isFree) or strategy_clearance (strategies).
+  /// clearance 0 (validateRequest, isFree) or strategy_clearance (strategies).
   CircleGrid grid;
   /// Over norm_circles (normalised frame, no pad): the segment test of every field built on
-  /// the whole map (the direct strategy, whole-map legs), shared instead of rebuilt per query.
+  /// the whole map (the direct strategy), shared instead of rebuilt per query. Null when the
+  /// map has no circles.
   std::shared_ptr<const CircleGrid> norm_grid;
-  /// Free-space grids of the robust strategy, built on first use per resolution.
-  std::shared_ptr<FreeSpaceGridCache> free_space_grids;
-
-  PreparedMapData(const std::vector<Circle>& grown, double clearance)
-      : strategy_clearance(clearance), grid(grown, clearance) {}
+  /// The robust strategy's free-space grids and base resolution, built on first use.
+  std::unique_ptr<RoadmapCache> roadmaps;
 
   /// The strategies' view: space + grid + strategy_clearance.
   CircleIndex strategyIndex() const noexcept { return {space, grid, strategy_clearance}; }
@@ -48,6 +53,11 @@ struct PreparedMapData {
     return {(p.x - origin.x) / scale, (p.y - origin.y) / scale};
   }
   Vec2 toMap(Vec2 u) const noexcept { return {origin.x + u.x * scale, origin.y + u.y * scale}; }
+};
+
+/// The one way into a PreparedMap's data (PreparedMap befriends it); for common/src only.
+struct PreparedMapAccess {
+  static const PreparedMapData& data(const PreparedMap& map) noexcept { return *map.data_; }
 };
 
 }  // namespace hppm::common::detail

@@ -10,7 +10,6 @@
 #include <sstream>
 
 #include "hppm/common/tuning.hpp"
-#include "planner/prepared_map_data.hpp"
 
 namespace hppm::common::detail {
 
@@ -74,39 +73,44 @@ FreeSpaceGrid::FreeSpaceGrid(const ConfigSpace& space, int cells_per_side, doubl
   }
 }
 
-struct FreeSpaceGridCache {
-  struct Slot {
-    std::once_flag once;
-    std::shared_ptr<const FreeSpaceGrid> grid;
-  };
-  std::array<Slot, 16> slots;  // slot k: 2^k cells per side
-  std::once_flag base_once;
-  int base = 0;
-};
+RoadmapCache::RoadmapCache(const ConfigSpace& space, double clearance)
+    : space_(space), clearance_(clearance) {}
 
-std::shared_ptr<FreeSpaceGridCache> makeFreeSpaceGridCache() {
-  return std::make_shared<FreeSpaceGridCache>();
-}
-
-std::shared_ptr<const FreeSpaceGrid> mapFreeSpaceGrid(const PreparedMap& map, int cells_per_side) {
-  const PreparedMapData& d = map.data();
+std::shared_ptr<const FreeSpaceGrid> RoadmapCache::grid(int cells_per_side) const {
   auto build = [&] {
-    return std::make_shared<const FreeSpaceGrid>(d.space, cells_per_side, d.strategy_clearance);
+    return std::make_shared<const FreeSpaceGrid>(space_, cells_per_side, clearance_);
   };
   const bool power_of_two = cells_per_side > 0 && (cells_per_side & (cells_per_side - 1)) == 0;
-  if (d.free_space_grids == nullptr || !power_of_two) return build();
+  if (!power_of_two) return build();
   const int k = std::countr_zero(static_cast<unsigned>(cells_per_side));
-  if (k >= static_cast<int>(d.free_space_grids->slots.size())) return build();
-  FreeSpaceGridCache::Slot& slot = d.free_space_grids->slots[static_cast<std::size_t>(k)];
+  if (k >= static_cast<int>(slots_.size())) return build();
+  Slot& slot = slots_[static_cast<std::size_t>(k)];
   std::call_once(slot.once, [&] { slot.grid = build(); });
   return slot.grid;
 }
 
-int mapBaseResolution(const PreparedMap& map, int (*compute)(const ConfigSpace&)) {
-  FreeSpaceGridCache* cache = map.data().free_space_grids.get();
-  if (cache == nullptr) return compute(map.space());
-  std::call_once(cache->base_once, [&] { cache->base = compute(map.space()); });
-  return cache->base;
+int RoadmapCache::baseResolution() const {
+  std::call_once(base_once_, [&] {
+    const double L = std::max(space_.bounds.width(), space_.bounds.height());
+    if (space_.circles.empty()) {
+      base_ = tuning::kMinRoadmapCells;
+      return;
+    }
+    std::vector<double> r;
+    r.reserve(space_.circles.size());
+    for (const Circle& c : space_.circles) r.push_back(c.r);
+    std::nth_element(r.begin(), r.begin() + static_cast<std::ptrdiff_t>(r.size() / 2), r.end());
+    const double median = r[r.size() / 2];
+    // Sparse maps: gaps are about the mean spacing, far wider than the circles themselves.
+    const double spacing = std::sqrt(space_.bounds.width() * space_.bounds.height() /
+                                     static_cast<double>(space_.circles.size()));
+    const double feature = std::max(median, tuning::kSpacingFraction * spacing);
+    const double cells = L / (tuning::kCellsPerMedianRadius * feature);
+    int n = tuning::kMinRoadmapCells;
+    while (n < tuning::kMaxRoadmapCells && n * std::sqrt(2.0) < cells) n *= 2;
+    base_ = n;
+  });
+  return base_;
 }
 
 void FreeSpaceGrid::cellOf(Vec2 p, int& i, int& j) const {

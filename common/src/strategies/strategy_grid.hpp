@@ -14,15 +14,17 @@
 ///             path: the roadmap.
 /// Rasterisation works row by row with word-wide bit ranges; no per-cell allocation.
 
+#include <array>
 #include <cstdint>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "hppm/common/geometry.hpp"
 #include "hppm/common/map.hpp"
-#include "hppm/common/planner.hpp"
+#include "hppm/common/status.hpp"
 #include "hppm/common/stop_condition.hpp"
 #include "numerics/spatial_grid.hpp"
 
@@ -72,14 +74,36 @@ class FreeSpaceGrid {
   CellBits under_;  // set = touched by a grown circle (+ clearance)
 };
 
-/// The map's free-space grid at `cells_per_side` (clearance: the strategies'), built once per
-/// map and resolution on first use (std::call_once; powers of two up to 2^15 are cached,
-/// other resolutions are built on every call) and then shared by every query of the map.
-std::shared_ptr<const FreeSpaceGrid> mapFreeSpaceGrid(const PreparedMap& map, int cells_per_side);
+/// The robust strategy's per-map cache, owned by the prepared map (PreparedMapData::roadmaps):
+/// the free-space grids (strategies' clearance) per resolution and the base roadmap
+/// resolution, each built on first use (std::call_once) and then shared by every query of
+/// the map. Thread-safe.
+class RoadmapCache {
+ public:
+  /// Over `space`, which must outlive the cache (the prepared map's own).
+  RoadmapCache(const ConfigSpace& space, double clearance);
+  RoadmapCache(const RoadmapCache&) = delete;
+  RoadmapCache& operator=(const RoadmapCache&) = delete;
 
-/// `compute(map.space())`, evaluated once per map (std::call_once) and then reused: the
-/// robust strategy's base roadmap resolution (a median over all radii).
-int mapBaseResolution(const PreparedMap& map, int (*compute)(const ConfigSpace&));
+  /// The free-space grid at `cells_per_side`: powers of two up to 2^15 are built once and
+  /// cached, other resolutions are built on every call.
+  std::shared_ptr<const FreeSpaceGrid> grid(int cells_per_side) const;
+  /// The base roadmap resolution (cells per side): a power of two from kMinRoadmapCells up to
+  /// kMaxRoadmapCells resolving the median grown radius (or, on sparse maps, the mean
+  /// spacing) with about kCellsPerMedianRadius cells.
+  int baseResolution() const;
+
+ private:
+  struct Slot {
+    std::once_flag once;
+    std::shared_ptr<const FreeSpaceGrid> grid;
+  };
+  const ConfigSpace& space_;
+  const double clearance_;
+  mutable std::array<Slot, 16> slots_;  // slot k: 2^k cells per side
+  mutable std::once_flag base_once_;
+  mutable int base_ = 0;
+};
 
 /// Outcome of the over-approximation connectivity test.
 struct SeparationProof {

@@ -3,22 +3,26 @@
 /// HPPM legs on local confined maps, run in parallel (private to the strategies).
 ///
 /// One task per (leg, variant): the local map holds exactly the circles meeting the leg's
-/// region of interest, closed by the superellipse walls of eqs. 15-16 just outside it
-/// (legWalls: a side the line AB crosses is split and signed by side), with the repulsion
-/// rule's p_i (repulsion.hpp, wall-touching clusters signed like their wall) scaled by the
-/// variant's factor: makeLegField's field when the factor is 1. The tracker also keeps every
-/// point inside the region. Each task writes only its
-/// own slot, so the outcome does not depend on the executor's concurrency.
+/// region of interest, traced by the leg tracer (leg_tracer.hpp) confined to that region:
+/// the superellipse walls of eqs. 15-16 just outside it (legWalls: a side the line AB
+/// crosses is split and signed by side), the repulsion rule's p_i (repulsion.hpp,
+/// wall-touching clusters signed like their wall) scaled by the variant's factor, every
+/// point kept inside the region. Each task writes only its own slot, so the outcome does
+/// not depend on the executor's concurrency.
 
 #include <cstdint>
 #include <vector>
 
 #include "hppm/common/plan_result.hpp"
-#include "hppm/common/planner.hpp"
+#include "hppm/common/planner_options.hpp"
+#include "hppm/common/stop_condition.hpp"
+#include "hppm/common/task_executor.hpp"
 #include "hppm/common/tracker.hpp"
 #include "numerics/spatial_grid.hpp"
 
 namespace hppm::common::detail {
+
+struct PreparedMapData;
 
 struct LegTask {
   Vec2 a;                        ///< leg start (map frame, free)
@@ -39,7 +43,7 @@ struct LegOutcome {
 
 /// Runs every task on `executor` (one std::function per task) and returns the outcomes in
 /// task order.
-std::vector<LegOutcome> runLegs(const PreparedMap& map, const CircleIndex& index,
+std::vector<LegOutcome> runLegs(const PreparedMapData& map, const CircleIndex& index,
                                 const std::vector<LegTask>& tasks, const PlannerOptions& options,
                                 const StopCondition& stop, TaskExecutor& executor);
 

@@ -26,14 +26,14 @@
 
 namespace hppm::common::detail {
 
-PlanResult planPaper(const PreparedMap& map, const PlanRequest& request, const StopCondition& stop,
-                     TaskExecutor& executor) {
+PlanResult planPaper(const PreparedMapData& map, const PlanRequest& request,
+                     const StopCondition& stop, TaskExecutor& executor) {
   PlanResult res;
   res.strategy = Strategy::Paper;
-  const ConfigSpace& space = map.space();
+  const ConfigSpace& space = map.space;
   const double L = std::max(space.bounds.width(), space.bounds.height());
   const Vec2 a = request.start, b = request.goal;
-  const CircleIndex index = map.data().strategyIndex();
+  const CircleIndex index = map.strategyIndex();
 
   const int seeds =
       std::clamp(static_cast<int>(std::ceil(distance(a, b) / (tuning::kPaperSeedSpacing * L))) - 1,

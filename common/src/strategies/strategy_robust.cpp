@@ -37,24 +37,6 @@ namespace hppm::common::detail {
 
 namespace {
 
-int baseResolution(const ConfigSpace& space) {
-  const double L = std::max(space.bounds.width(), space.bounds.height());
-  if (space.circles.empty()) return tuning::kMinRoadmapCells;
-  std::vector<double> r;
-  r.reserve(space.circles.size());
-  for (const Circle& c : space.circles) r.push_back(c.r);
-  std::nth_element(r.begin(), r.begin() + static_cast<std::ptrdiff_t>(r.size() / 2), r.end());
-  const double median = r[r.size() / 2];
-  // Sparse maps: gaps are about the mean spacing, far wider than the circles themselves.
-  const double spacing = std::sqrt(space.bounds.width() * space.bounds.height() /
-                                   static_cast<double>(space.circles.size()));
-  const double feature = std::max(median, tuning::kSpacingFraction * spacing);
-  const double cells = L / (tuning::kCellsPerMedianRadius * feature);
-  int n = tuning::kMinRoadmapCells;
-  while (n < tuning::kMaxRoadmapCells && n * std::sqrt(2.0) < cells) n *= 2;
-  return n;
-}
-
 bool exactlyFree(const CircleIndex& index, const Polyline& p) {
   for (std::size_t k = 1; k < p.size(); ++k) {
     if (!index.segmentFree(p[k - 1], p[k])) return false;
@@ -64,14 +46,14 @@ bool exactlyFree(const CircleIndex& index, const Polyline& p) {
 
 }  // namespace
 
-PlanResult planRobust(const PreparedMap& map, const PlanRequest& request, const StopCondition& stop,
-                      TaskExecutor& executor) {
+PlanResult planRobust(const PreparedMapData& map, const PlanRequest& request,
+                      const StopCondition& stop, TaskExecutor& executor) {
   PlanResult res;
   res.strategy = Strategy::Robust;
-  const ConfigSpace& space = map.space();
+  const ConfigSpace& space = map.space;
   const double L = std::max(space.bounds.width(), space.bounds.height());
   const Vec2 a = request.start, b = request.goal;
-  const CircleIndex index = map.data().strategyIndex();
+  const CircleIndex index = map.strategyIndex();
 
   // 1. Straight segment.
   if (index.segmentFree(a, b)) {
@@ -100,10 +82,10 @@ PlanResult planRobust(const PreparedMap& map, const PlanRequest& request, const 
     res.message = std::move(proof.reason);
     return res;
   };
-  const int base = mapBaseResolution(map, &baseResolution);
+  const int base = map.roadmaps->baseResolution();
   bool base_proof_done = false;
   for (int level = base; level <= 2 * base && level <= tuning::kProofFirstCells; level *= 2) {
-    const auto grid = mapFreeSpaceGrid(map, level);
+    const auto grid = map.roadmaps->grid(level);
     if (SeparationProof proof = proveSeparated(*grid, space, index, a, b); proof.separated) {
       return proved(proof);
     }
@@ -124,7 +106,7 @@ PlanResult planRobust(const PreparedMap& map, const PlanRequest& request, const 
     for (Attempt& at : attempts) {
       jobs.emplace_back([&, ptr = &at]() noexcept {
         try {
-          const auto grid = mapFreeSpaceGrid(map, ptr->level);
+          const auto grid = map.roadmaps->grid(ptr->level);
           ptr->roadmap = roadmapPath(*grid, index, a, b, stop, ptr->stop_code);
           if (ptr->roadmap) ptr->corridor = shortenPath(*ptr->roadmap, index, stop);
         } catch (...) {
@@ -154,7 +136,7 @@ PlanResult planRobust(const PreparedMap& map, const PlanRequest& request, const 
       }
     }
     if (!base_proof_done) {
-      const auto grid = mapFreeSpaceGrid(map, base);
+      const auto grid = map.roadmaps->grid(base);
       if (SeparationProof proof = proveSeparated(*grid, space, index, a, b); proof.separated) {
         return proved(proof);
       }
@@ -164,7 +146,7 @@ PlanResult planRobust(const PreparedMap& map, const PlanRequest& request, const 
         return stopResult(
             sc, "while refining the roadmap at " + std::to_string(level) + " cells per side");
       }
-      const auto grid_ptr = mapFreeSpaceGrid(map, level);
+      const auto grid_ptr = map.roadmaps->grid(level);
       const FreeSpaceGrid& grid = *grid_ptr;
       if (level <= tuning::kProofFirstCells) {
         if (SeparationProof proof = proveSeparated(grid, space, index, a, b); proof.separated) {

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <string>
 
-#include "hppm/common/planner.hpp"
+#include "hppm/common/prepared_map.hpp"
 #include "numerics/spatial_grid.hpp"
 #include "planner/prepared_map_data.hpp"
 
@@ -66,7 +66,7 @@ double segmentPointDistanceSquared(Vec2 a, Vec2 b, Vec2 c) noexcept {
 }
 
 Status validatePath(const PreparedMap& map, const Polyline& path, Vec2 start, Vec2 goal) {
-  const detail::CircleGrid& grid = map.data().grid;
+  const detail::CircleGrid& grid = detail::PreparedMapAccess::data(map).grid;
   return check(
       map.space().bounds, path, start, goal,
       [&](Vec2 a, Vec2 b) { return grid.firstHitBySegment(a, b); },

@@ -18,6 +18,7 @@
 #include "hppm/common/map_io.hpp"
 #include "hppm/common/path_validator.hpp"
 #include "hppm/common/planner.hpp"
+#include "hppm/common/tuning.hpp"
 #include "hppm/common/worker_pool.hpp"
 #include "numerics/spatial_grid.hpp"
 #include "planner/prepared_map_data.hpp"
@@ -130,7 +131,7 @@ TEST(RobustStrategy, NoSolvableQueryIsAnsweredNoPath) {
 // clearance, on random points and segments of all lengths.
 TEST(CircleIndex, MapViewAgreesWithBruteForceWithAndWithoutClearance) {
   const Family& f = family("paper-2000-s1");
-  const detail::PreparedMapData& d = f.map->data();
+  const detail::PreparedMapData& d = detail::PreparedMapAccess::data(*f.map);
   const detail::CircleIndex view = d.strategyIndex();
   const ConfigSpace& space = f.map->space();
   ASSERT_GT(view.clearance(), 0.0);
@@ -175,16 +176,25 @@ TEST(CircleIndex, MapViewAgreesWithBruteForceWithAndWithoutClearance) {
 // by concurrent queries.
 TEST(FreeSpaceGrid, BuiltOncePerMapAndResolution) {
   const Family& f = family("paper-200-s1");
+  const detail::RoadmapCache& cache = *detail::PreparedMapAccess::data(*f.map).roadmaps;
   std::shared_ptr<const detail::FreeSpaceGrid> g1, g2;
-  std::thread t1([&] { g1 = detail::mapFreeSpaceGrid(*f.map, 64); });
-  std::thread t2([&] { g2 = detail::mapFreeSpaceGrid(*f.map, 64); });
+  std::thread t1([&] { g1 = cache.grid(64); });
+  std::thread t2([&] { g2 = cache.grid(64); });
   t1.join();
   t2.join();
   ASSERT_NE(g1, nullptr);
   EXPECT_EQ(g1.get(), g2.get());
-  EXPECT_EQ(detail::mapFreeSpaceGrid(*f.map, 64).get(), g1.get());
-  EXPECT_NE(detail::mapFreeSpaceGrid(*f.map, 128).get(), g1.get());
+  EXPECT_EQ(cache.grid(64).get(), g1.get());
+  EXPECT_NE(cache.grid(128).get(), g1.get());
   EXPECT_EQ(g1->nx(), 64);
+  // Not a power of two: built afresh on every call.
+  EXPECT_NE(cache.grid(96).get(), cache.grid(96).get());
+  // The base resolution is computed once, a power of two in the tuned range.
+  const int base = cache.baseResolution();
+  EXPECT_EQ(cache.baseResolution(), base);
+  EXPECT_EQ(base & (base - 1), 0);
+  EXPECT_GE(base, tuning::kMinRoadmapCells);
+  EXPECT_LE(base, tuning::kMaxRoadmapCells);
 }
 
 TEST(FreeSpaceGrid, OverApproximationNeverSeparatesConnectedPoints) {
@@ -420,7 +430,8 @@ TEST(LocalMap, WallsKeepTheLegInsideItsRegion) {
     tasks.push_back(t);
   }
   InlineExecutor ex;
-  const auto out = detail::runLegs(*f.map, index, tasks, {}, {}, ex);
+  const auto out =
+      detail::runLegs(detail::PreparedMapAccess::data(*f.map), index, tasks, {}, {}, ex);
   ASSERT_EQ(out.size(), tasks.size());
   std::size_t ok = 0;
   for (std::size_t k = 0; k < out.size(); ++k) {

@@ -5,51 +5,19 @@
 ///   auto prepared = PreparedMap::build(map);          // once per map version
 ///   PlanResult r = plan(*prepared.value(), {start, goal, options}, stop, executor);
 ///
-/// PreparedMap is immutable and thread-safe to share between concurrent plan() calls.
-
-#include <memory>
+/// PreparedMap (prepared_map.hpp) is immutable and thread-safe to share between concurrent
+/// plan() calls.
 
 #include "hppm/common/map.hpp"
+#include "hppm/common/plan_request.hpp"
 #include "hppm/common/plan_result.hpp"
 #include "hppm/common/planner_options.hpp"
+#include "hppm/common/prepared_map.hpp"
 #include "hppm/common/status.hpp"
 #include "hppm/common/stop_condition.hpp"
 #include "hppm/common/task_executor.hpp"
 
 namespace hppm::common {
-
-/// One planning request on a prepared map.
-struct PlanRequest {
-  Vec2 start;
-  Vec2 goal;
-  PlannerOptions options;
-};
-
-namespace detail {
-struct PreparedMapData;  // configuration space, normalisation, spatial index (private)
-}
-
-/// A validated map in configuration space with everything planning precomputes (normalised
-/// frame, spatial index). Build once per map version; share as shared_ptr<const>.
-class PreparedMap {
- public:
-  /// Validates (validateMap) and prepares. @return the map, or InvalidMap naming the field.
-  static Result<std::shared_ptr<const PreparedMap>> build(Map map);
-
-  ~PreparedMap();
-  PreparedMap(const PreparedMap&) = delete;
-  PreparedMap& operator=(const PreparedMap&) = delete;
-
-  const Map& map() const noexcept;            ///< as given (workspace)
-  const ConfigSpace& space() const noexcept;  ///< grown circles, shrunk bounds
-  /// Free-point test with the spatial index (same answer as isFree(space(), p)).
-  bool isFree(Vec2 p) const noexcept;
-  const detail::PreparedMapData& data() const noexcept { return *data_; }
-
- private:
-  explicit PreparedMap(std::unique_ptr<detail::PreparedMapData> data);
-  std::unique_ptr<detail::PreparedMapData> data_;
-};
 
 /// Checks a request against a map before any computation: finite coordinates, options in
 /// range, start and goal free. @return Ok, InvalidRequest, InvalidOption, StartNotFree or
