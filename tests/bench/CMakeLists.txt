@@ -85,3 +85,41 @@ add_test(NAME bench_service_smoke
   COMMAND bench_service --benchmark_min_time=0.001)
 set_tests_properties(bench_service_smoke PROPERTIES LABELS integration TIMEOUT 300
   ENVIRONMENT "CYCLONEDDS_URI=file://${HPPM_LOOPBACK_PROFILE};HPPM_BENCH_BATCH=8")
+
+# --- bench_speed (SPEED, issue 9): hppm's default strategy with 1 and 2 threads against OMPL
+# RRTConnect (+ simplifyMax) on generated families (5 seeds each, incl. scale-200000), wall
+# and CPU time, exact optima from the benchmark's own tangent-graph solver (cached in
+# HPPM_BENCH_CACHE, default <build>/tests/bench/families). See README.md.
+add_executable(bench_speed
+  bench_speed.cpp
+  bench_report.cpp
+  exact_checker.cpp
+  family_gen.cpp
+  shortest_path.cpp)
+target_link_libraries(bench_speed PRIVATE
+  hppm::common benchmark::benchmark nlohmann_json::nlohmann_json Threads::Threads hppm_warnings)
+target_compile_definitions(bench_speed PRIVATE
+  HPPM_BENCH_CACHE_DIR="${CMAKE_CURRENT_BINARY_DIR}/families"
+  HPPM_BENCH_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
+if(HPPM_BUILD_OMPL_BENCH AND (ompl_FOUND OR OMPL_FOUND))
+  target_sources(bench_speed PRIVATE ompl_runner.cpp)
+  target_include_directories(bench_speed SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
+  target_link_libraries(bench_speed PRIVATE ${_hppm_ompl_libs})
+  target_compile_definitions(bench_speed PRIVATE HPPM_BENCH_WITH_OMPL=1)
+endif()
+# Smoke run: one seed, one query per family except the 200,000-circle one, one OMPL run; its
+# optima are computed into a private cache. No timing assertion: it fails when the program
+# fails, a path is invalid, a no_path is wrong or a path depends on the thread count.
+add_test(NAME bench_speed_smoke COMMAND bench_speed --benchmark_min_time=0.001)
+set_tests_properties(bench_speed_smoke PROPERTIES
+  LABELS integration
+  TIMEOUT 300
+  ENVIRONMENT "HPPM_SPEED_SEEDS=1;HPPM_SPEED_SOLVABLE=1;HPPM_SPEED_ROUNDS=1;HPPM_SPEED_OMPL_RUNS=1;HPPM_SPEED_RRTC_TIMEOUT=1;HPPM_SPEED_FAMILIES=paper-200,paper-2000,narrow,enclosed;HPPM_BENCH_CACHE=${CMAKE_CURRENT_BINARY_DIR}/families-smoke")
+if(HPPM_BUILD_TESTS)
+  hppm_add_test(NAME test_bench_shortest_path LABEL unit
+    SOURCES test_shortest_path.cpp shortest_path.cpp exact_checker.cpp scenario_set.cpp
+    LIBS hppm::common nlohmann_json::nlohmann_json)
+  target_include_directories(test_bench_shortest_path PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(test_bench_shortest_path PRIVATE
+    HPPM_TEST_MAPS_DIR="${HPPM_TEST_DATA_DIR}/maps")
+endif()

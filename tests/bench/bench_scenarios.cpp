@@ -30,6 +30,7 @@
 #include "bench_report.hpp"
 #include "exact_checker.hpp"
 #include "hppm/common/planner.hpp"
+#include "hppm/common/task_executor.hpp"
 #include "hppm/common/worker_pool.hpp"
 #include "scenario_set.hpp"
 #ifdef HPPM_BENCH_WITH_OMPL
@@ -112,7 +113,16 @@ void benchHppm(benchmark::State& state, std::size_t fi, Strategy strategy, unsig
     return;
   }
   const common::PreparedMap& prepared = *g_prepared[fi];
-  common::WorkerPool pool(threads);
+  // `threads` runners per query: the calling thread plus threads - 1 pool workers (as
+  // `hppm plan --local --threads N` does); WorkerPool(threads) plus the helping caller would
+  // run threads + 1.
+  std::unique_ptr<common::TaskExecutor> executor;
+  if (threads <= 1) {
+    executor = std::make_unique<common::InlineExecutor>();
+  } else {
+    executor = std::make_unique<common::WorkerPool>(threads - 1);
+  }
+  common::TaskExecutor& pool = *executor;
   const std::size_t n = f.queries.size();
   common::PlannerOptions options;
   options.strategy = strategy;
@@ -195,7 +205,7 @@ double measureHppmReferenceMs(std::size_t fi) {
     return s.solvable > 0 ? s.median_solvable_ms : s.median_ms;
   }
   if (!g_prepared[fi]) return 0.0;
-  common::WorkerPool pool(2);
+  common::WorkerPool pool(1);  // two runners: the caller and one worker
   common::PlannerOptions options;
   options.deadline_ms = g_config.hppm_deadline_ms;
   std::vector<double> solvable;
@@ -252,17 +262,19 @@ void benchRrtConnect(benchmark::State& state, std::size_t fi) {
   first.planner = "RRTConnect (first path)";
   RowResult simple = first;
   simple.planner = "RRTConnect + simplifyMax";
+  OmplSession session(f.checker, OmplPlanner::RRTConnect);
   std::size_t i = 0;
   for (auto _ : state) {
     const std::size_t q = i++ % n;
-    const OmplOutcome r =
-        solveOmpl(*f.checker, f.queries[q].start, f.queries[q].goal, OmplPlanner::RRTConnect,
-                  g_config.rrtconnect_timeout_s, true, g_config.cpu_clock);
+    const OmplOutcome r = session.solve(f.queries[q].start, f.queries[q].goal,
+                                        g_config.rrtconnect_timeout_s, true, g_config.cpu_clock);
     const double t_ms = g_config.cpu_clock ? r.solve_cpu_ms : r.solve_ms;
     state.SetIterationTime(t_ms / 1000.0);
     if (first.outcomes.size() < n) {
       first.outcomes.push_back(omplOutcome(f, first.planner, q, r, false, t_ms));
-      simple.outcomes.push_back(omplOutcome(f, simple.planner, q, r, true, t_ms + r.simplify_ms));
+      simple.outcomes.push_back(
+          omplOutcome(f, simple.planner, q, r, true,
+                      t_ms + (g_config.cpu_clock ? r.simplify_cpu_ms : r.simplify_ms)));
     }
   }
   setRowCounters(state, first);
@@ -300,9 +312,10 @@ void benchOmplBudget(benchmark::State& state, std::size_t fi, OmplPlanner planne
   for (auto _ : state) {
     std::atomic<std::size_t> next{0};
     auto work = [&] {
+      OmplSession session(f.checker, planner);  // one per thread, built before its solves
       for (std::size_t q; (q = next.fetch_add(1)) < n;) {
-        results[q] = solveOmpl(*f.checker, f.queries[q].start, f.queries[q].goal, planner, budget,
-                               false, g_config.cpu_clock);
+        results[q] =
+            session.solve(f.queries[q].start, f.queries[q].goal, budget, false, g_config.cpu_clock);
       }
     };
     std::vector<std::thread> pool;
