@@ -18,6 +18,7 @@ add_library(hppm_common STATIC
   src/numerics/field.cpp
   src/numerics/spatial_grid.cpp
   src/numerics/repulsion.cpp
+  src/numerics/homotopy.cpp
   src/numerics/tracker.cpp
   # planner/: prepared map, the façade plan()
   src/planner/prepared_map.cpp

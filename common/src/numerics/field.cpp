@@ -155,26 +155,6 @@ inline void evenPower(double u, int eta, double& value, double& derivative) noex
 
 }  // namespace
 
-std::array<SuperellipseWall, 4> confiningWalls(const Bounds& rect, std::array<double, 4> p) {
-  const double w = rect.width();
-  const double h = rect.height();
-  const double size = std::max(w, h);
-  const double gap = tuning::kWallGap * size;
-  const double t = tuning::kWallHalfThickness * size;
-  const double over = tuning::kWallCornerOverlap * size;
-  const double cx = 0.5 * (rect.min.x + rect.max.x);
-  const double cy = 0.5 * (rect.min.y + rect.max.y);
-  const int eta = tuning::kWallEta;
-  // The inner face of each superellipse (where R = 0 on the axis) sits `gap` outside the
-  // side; along the side it extends `gap + over` past the corners so neighbours overlap.
-  std::array<SuperellipseWall, 4> walls{};
-  walls[0] = {{cx, rect.min.y - gap - t}, 0.5 * w + gap + over, t, eta, p[0]};  // bottom
-  walls[1] = {{rect.max.x + gap + t, cy}, t, 0.5 * h + gap + over, eta, p[1]};  // right
-  walls[2] = {{cx, rect.max.y + gap + t}, 0.5 * w + gap + over, t, eta, p[2]};  // top
-  walls[3] = {{rect.min.x - gap - t, cy}, t, 0.5 * h + gap + over, eta, p[3]};  // left
-  return walls;
-}
-
 ObstacleField::ObstacleField() {
   build();
 }

@@ -190,25 +190,6 @@ std::vector<double> obstacleRepulsions(std::span<const Circle> circles, Vec2 a, 
   return p;
 }
 
-std::array<double, 4> wallRepulsions(const Bounds& rect, Vec2 a, Vec2 b,
-                                     const RepulsionOverrides& overrides) {
-  const double s = linearScale(a, b);
-  const std::array<SuperellipseWall, 4> walls = confiningWalls(rect, {1, 1, 1, 1});
-  // R_j at A and B from the wall's own field (p = 1: W = 1 / (2 R)).
-  std::array<double, 4> p{};
-  for (std::size_t j = 0; j < 4; ++j) {
-    double mag = overrides.wall;
-    if (!(mag > 0.0)) {
-      const ObstacleField one({}, {}, std::span<const SuperellipseWall>(&walls[j], 1));
-      mag = capForEndpoints(tuning::kWallRepulsionGain * s, one.evaluate(a).min_c,
-                            one.evaluate(b).min_c, s * distance(a, b));
-    }
-    const double side = signedSide(a, b, walls[j].centre);
-    p[j] = (side < 0.0 ? -1.0 : 1.0) * mag;
-  }
-  return p;
-}
-
 std::vector<SuperellipseWall> legWalls(const Bounds& rect, Vec2 a, Vec2 b,
                                        const RepulsionOverrides& overrides) {
   const double s = linearScale(a, b);

@@ -2,7 +2,6 @@
 // Repulsion rule: the sign of each p_i (which side the curve passes) and its magnitude.
 // Private to hppm::common; the strategies build their leg fields with makeLegField().
 
-#include <array>
 #include <cstdint>
 #include <memory>
 #include <span>
@@ -35,15 +34,16 @@ std::vector<std::uint32_t> clusterCircles(std::span<const Circle> circles);
 std::vector<double> obstacleRepulsions(std::span<const Circle> circles, Vec2 a, Vec2 b,
                                        const RepulsionOverrides& overrides,
                                        const Bounds* confine = nullptr);
-/// p_j for the four confining walls of `rect` (order of confiningWalls()).
-std::array<double, 4> wallRepulsions(const Bounds& rect, Vec2 a, Vec2 b,
-                                     const RepulsionOverrides& overrides);
-
-/// The walls of one leg confining `rect`: the four sides of confiningWalls(), but a side that
-/// the (infinite) line AB crosses is split at the crossing into two pieces (overlapping by
-/// tuning::kWallSplitOverlap), so every piece is signed by the side of AB it lies on and
-/// repels the curve toward AB everywhere; the + / - junctions sit where AB leaves the
-/// rectangle, beyond A and beyond B, where the curve does not go. 4 to 6 walls.
+/// The superellipse walls (eqs. 15-16) of one leg confining `rect`. One per side: its inner
+/// face lies tuning::kWallGap x size outside the side (size = the rectangle's longer side),
+/// half-thickness kWallHalfThickness x size, running kWallCornerOverlap x size past both
+/// corners so that neighbouring walls overlap there and no point of the closed rectangle is
+/// prohibited. A side that the (infinite) line AB crosses is split at the crossing into two
+/// pieces (overlapping by kWallSplitOverlap x size), so every piece is signed by the side of
+/// AB it lies on and repels the curve toward AB everywhere; the + / - junctions sit where AB
+/// leaves the rectangle, beyond A and beyond B, where the curve does not go. |p_j| follows
+/// the rule (kWallRepulsionGain, endpoint cap) unless overridden. Order: bottom, right, top,
+/// left (pieces of a split side in increasing coordinate). 4 to 8 walls.
 std::vector<SuperellipseWall> legWalls(const Bounds& rect, Vec2 a, Vec2 b,
                                        const RepulsionOverrides& overrides);
 

@@ -1,4 +1,5 @@
-// Newton homotopy (eqs. 2-6) and the spherical tracking algorithm (eqs. 10-14).
+// The spherical tracking algorithm (eqs. 10-14) on the Newton homotopy (eqs. 2-6,
+// numerics/homotopy.hpp).
 //
 // Symbols: A = (x0, y0) start, B = (a, b) goal, lambda homotopy parameter, L = |AB|,
 // mu = lambda * L (the tracker's third coordinate, see tracker.hpp), c = sphere centre,
@@ -8,30 +9,34 @@
 //   S  = |z - c|^2 - r^2                                                      (eq. 11)
 // Predictor z_p = c + r t (eq. 12), corrector Newton-Raphson on (H1, H2, S) (eq. 13) until
 // every residual, as a first-order distance, is below tuning::kNewtonTolerance (eq. 14).
+//
+// Three parts, one per concern:
+//  - Stepper: one attempt of one step (predictor, corrector, acceptance tests, landing on B);
+//  - StepController: the sphere radius, what follows a failed attempt (rotate the predictor,
+//    shrink, give up) and the radius adaptation after an accepted step;
+//  - ProgressMonitor: the escape box ("lambda diverged") and stagnation.
+// trace() runs them; its `Faults` parameter is a test hook (tracker_faults.hpp) that the
+// production instantiation (NoFaults) compiles away.
 #include "hppm/common/tracker.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 #include <string>
 
-#include "hppm/common/path_validator.hpp"
 #include "hppm/common/tuning.hpp"
+#include "numerics/homotopy.hpp"
+#include "numerics/spatial_grid.hpp"
+#include "numerics/tracker_faults.hpp"
 
 namespace hppm::common {
 namespace {
 
-using V3 = std::array<double, 3>;
-
-inline V3 cross3(const V3& a, const V3& b) noexcept {
-  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-}
-inline double dot3(const V3& a, const V3& b) noexcept {
-  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-}
-inline double norm3(const V3& a) noexcept {
-  return std::sqrt(dot3(a, a));
-}
+using detail::dot3;
+using detail::Homotopy;
+using detail::norm3;
+using detail::V3;
 
 std::string fmt(double v) {
   char buf[32];
@@ -87,70 +92,146 @@ StatusCode statusOf(Failure f) {
   }
 }
 
-class Tracer {
+// A point of the traced curve with its field sample.
+struct CurvePoint {
+  V3 z;
+  FieldSample s;
+};
+
+// What one attempt of a step produced.
+struct Attempt {
+  Failure failure = Failure::None;
+  CurvePoint next{};    // the corrected point (valid when the corrector converged)
+  int iterations = 0;   // Newton iterations the corrector took
+  V3 tangent{};         // unit tangent at `next`, oriented like the previous one (when accepted)
+  bool landed = false;  // the step reaches B: the curve ends there
+};
+
+// One attempt of one step of the spherical algorithm (eqs. 10-14).
+class Stepper {
  public:
-  Tracer(const ObstacleField& field, const Homotopy& hm, const TrackOptions& options)
-      : field_(field), hm_(hm), options_(options) {
-    len_ = hm.leg_length;
-    a1_ = hm.f1_start / len_;  // dH1/dmu
-    a2_ = hm.f2_start / len_;  // dH2/dmu
-    n1_ = std::hypot(hm.m1, 1.0);
-  }
+  Stepper(const ObstacleField& field, const Homotopy& hm, const TrackOptions& options)
+      : field_(field), hm_(hm), options_(options) {}
 
   std::uint64_t evaluations = 0;
 
-  struct Point {
-    V3 z;
-    FieldSample s;
-  };
+  // Predictor on the sphere of radius r around `cur` along `t` (eq. 12), rotated by
+  // `turn_angle` in the x-y plane, then the corrector (eq. 13).
+  Attempt predictAndCorrect(const CurvePoint& cur, const V3& t, double r,
+                            double turn_angle) noexcept {
+    V3 dir = t;
+    if (turn_angle != 0.0) {
+      const double cs = std::cos(turn_angle), sn = std::sin(turn_angle);
+      dir = {cs * t[0] - sn * t[1], sn * t[0] + cs * t[1], t[2]};
+    }
+    const V3 zp{cur.z[0] + r * dir[0], cur.z[1] + r * dir[1], cur.z[2] + r * dir[2]};
+    Attempt a;
+    a.failure = correct(cur.z, r, zp, a.next, a.iterations);
+    return a;
+  }
 
+  // The acceptance tests of a converged attempt: forward along the tangent, no sharp turn,
+  // a regular tangent at the new point, landing on B, inside the keep box, a free chord.
+  // Sets a.failure, a.tangent and a.landed. Inlined into the step loop like after() below:
+  // as calls they cost the tracker 0.3% more instructions (callgrind, paper-2000 direct).
+  [[gnu::always_inline]] void accept(const CurvePoint& cur, const V3& t, double r,
+                                     Attempt& a) noexcept {
+    const CurvePoint& next = a.next;
+    const V3 chord{next.z[0] - cur.z[0], next.z[1] - cur.z[1], next.z[2] - cur.z[2]};
+    const double chord_len = norm3(chord);
+    const double cos_chord = dot3(chord, t) / chord_len;
+    V3& t_next = a.tangent;
+    if (!(cos_chord > 0.0)) {
+      a.failure = Failure::Backward;  // converged back onto the traced part of the curve
+    } else if (cos_chord < tuning::kMinChordCos) {
+      a.failure = Failure::Turn;
+    } else if (!hm_.unitTangent(next.s, t_next)) {
+      a.failure = Failure::Singular;
+    } else {
+      if (dot3(t_next, t) < 0.0) t_next = {-t_next[0], -t_next[1], -t_next[2]};
+      if (dot3(t_next, t) < tuning::kMinTangentCos) a.failure = Failure::Turn;
+    }
+    // Reaching B: land exactly on it. Either the chord crosses lambda = 1, or it passes
+    // close to B (the curve can touch lambda = 1 near B and cross it twice within one
+    // step, which no sign test sees). Newton on (f1, f2) = 0 decides whether the root
+    // there is B or another intersection of the curve with L1.
+    if (a.failure == Failure::None) {
+      const double len = hm_.leg_length;
+      const Vec2 goal = hm_.goal;
+      const double g0 = cur.z[2] - len;
+      const double g1 = next.z[2] - len;
+      const Vec2 c0{cur.z[0], cur.z[1]}, c1{next.z[0], next.z[1]};
+      const bool crosses = (g0 < 0.0) != (g1 < 0.0) || g1 == 0.0;
+      const double near2 = detail::segmentDistanceSquared(c0, c1, goal);
+      const double chord2 = (c1.x - c0.x) * (c1.x - c0.x) + (c1.y - c0.y) * (c1.y - c0.y);
+      if (crosses || near2 <= 0.25 * chord2) {
+        bool at_goal;
+        if (crosses) {
+          const double u = g0 / (g0 - g1);
+          at_goal = landsOnGoal(cur.z[0] + u * (next.z[0] - cur.z[0]),
+                                cur.z[1] + u * (next.z[1] - cur.z[1]));
+        } else {
+          // Passing B within half a chord with lambda ~ 1: B is on this curve.
+          at_goal = std::abs(g1) < 0.5 * r + std::sqrt(chord2);
+        }
+        if (at_goal) {
+          if (field_.segmentFree(c0, goal)) {
+            a.landed = true;
+          } else {
+            a.failure = Failure::ChordBlocked;
+          }
+        }
+      }
+    }
+    if (a.failure == Failure::None && !a.landed && !inside(next.z[0], next.z[1])) {
+      a.failure = Failure::Outside;
+    }
+    if (a.failure == Failure::None && !a.landed &&
+        !field_.segmentFree({cur.z[0], cur.z[1]}, {next.z[0], next.z[1]})) {
+      a.failure = Failure::ChordBlocked;
+    }
+  }
+
+ private:
   bool inside(double x, double y) const noexcept {
     if (!options_.keep_inside) return true;
     return options_.keep_inside->contains({x, y});
   }
 
-  // Unit tangent at a point from its field sample (grad H1 x grad H2 in (x, y, mu)).
-  bool unitTangent(const FieldSample& s, V3& t) const noexcept {
-    const V3 g1{hm_.m1, -1.0, a1_};
-    const V3 g2{hm_.m2 + s.wx, -1.0 + s.wy, a2_};
-    t = cross3(g1, g2);
-    const double n = norm3(t);
-    if (!(n > tuning::kSingularJacobianRcond * norm3(g1) * norm3(g2))) return false;
-    t = {t[0] / n, t[1] / n, t[2] / n};
-    return true;
-  }
-
-  // Corrector: Newton-Raphson on (H1, H2, S) from z (eq. 13).
-  Failure correct(const V3& c, double r, V3 z, Point& out, int& iterations) noexcept {
+  // Corrector: Newton-Raphson on (H1, H2, S) from z (eq. 13) until eq. 14 holds.
+  Failure correct(const V3& c, double r, V3 z, CurvePoint& out, int& iterations) noexcept {
     const double tol =
         options_.newton_tolerance > 0.0 ? options_.newton_tolerance : tuning::kNewtonTolerance;
-    const V3 row1{hm_.m1, -1.0, a1_};
+    const V3 row1 = hm_.gradH1();
     for (int j = 0;; ++j) {
       const FieldSample s = field_.evaluate(z[0], z[1]);
       ++evaluations;
       if (s.blocked()) return j == 0 ? Failure::PredictorBlocked : Failure::CorrectorBlocked;
-      const double h1 = hm_.l1(z[0], z[1]) - hm_.f1_start + a1_ * z[2];
-      const double h2 = hm_.l2(z[0], z[1]) + s.w - hm_.q - hm_.f2_start + a2_ * z[2];
+      const double h1 = hm_.h1(z);
+      const double h2 = hm_.h2(z, s);
       const V3 d{z[0] - c[0], z[1] - c[1], z[2] - c[2]};
-      const double sph = dot3(d, d) - r * r;
-      const V3 row2{hm_.m2 + s.wx, -1.0 + s.wy, a2_};
+      const double sph = dot3(d, d) - r * r;  // eq. 11
+      const V3 row2 = hm_.gradH2(s);
       const double n2 = std::hypot(row2[0], row2[1]);
       // Eq. 14, scale-aware: residuals as distances to the surfaces H1=0, H2=0, S=0.
-      if (std::abs(h1) < tol * n1_ && std::abs(h2) < tol * n2 && std::abs(sph) < tol * 2.0 * r) {
+      if (std::abs(h1) < tol * hm_.grad_h1_xy && std::abs(h2) < tol * n2 &&
+          std::abs(sph) < tol * 2.0 * r) {
         out = {z, s};
         iterations = j;
         return Failure::None;
       }
       if (j >= tuning::kNewtonMaxIterations) return Failure::Diverged;
+      // The 3x3 solve J delta = (H1, H2, S) in closed form (adjugate), J's rows being the
+      // three gradients.
       const V3 row3{2.0 * d[0], 2.0 * d[1], 2.0 * d[2]};
-      const V3 bc = cross3(row2, row3);
+      const V3 bc = detail::cross3(row2, row3);
       const double det = dot3(row1, bc);
       if (!(std::abs(det) >
             tuning::kSingularJacobianRcond * norm3(row1) * norm3(row2) * norm3(row3))) {
         return Failure::Singular;
       }
-      const V3 ca = cross3(row3, row1);
-      const V3 ab = cross3(row1, row2);
+      const V3 ca = detail::cross3(row3, row1);
+      const V3 ab = detail::cross3(row1, row2);
       const double inv = 1.0 / det;
       const V3 delta{(h1 * bc[0] + h2 * ca[0] + sph * ab[0]) * inv,
                      (h1 * bc[1] + h2 * ca[1] + sph * ab[1]) * inv,
@@ -184,7 +265,156 @@ class Tracer {
   const ObstacleField& field_;
   const Homotopy& hm_;
   const TrackOptions& options_;
-  double len_ = 1.0, a1_ = 0.0, a2_ = 0.0, n1_ = 1.0;
+};
+
+// The sphere radius r and the attempts of one step: after a failed attempt the predictor
+// is first rotated (when it was blocked), else the radius shrinks, until the step is given
+// up; after an accepted step the radius adapts to the tangent's turn.
+class StepController {
+ public:
+  StepController(const TrackOptions& options, double leg_length) {
+    max_step_ =
+        options.max_step > 0.0 ? options.max_step : std::min(tuning::kMaxStep, 0.25 * leg_length);
+    r_ = options.initial_step > 0.0 ? options.initial_step
+                                    : std::min(tuning::kInitialStep, 0.25 * leg_length);
+    r_ = std::min(r_, max_step_);
+  }
+
+  double radius() const noexcept { return r_; }
+
+  void beginStep() noexcept {
+    std::fill(std::begin(counts_), std::end(counts_), 0);
+    last_ = Failure::None;
+    attempt_ = 0;
+    rotations_ = 0;
+  }
+
+  // Prepares the next attempt of the step: its predictor rotation in `turn_angle` (0 =
+  // none). False when the step is given up (too many retries or the radius below
+  // kMinStep).
+  bool nextAttempt(double& turn_angle) noexcept {
+    turn_angle = 0.0;
+    if (attempt_ > 0 && last_ == Failure::PredictorBlocked &&
+        rotations_ < tuning::kPredictorRotations) {
+      // Predictor in a prohibited area: first try the same radius rotated by +-45 degrees
+      // in the x-y plane (the curve hugs the obstacle and the tangent points into it).
+      turn_angle = (rotations_ % 2 == 0 ? 1.0 : -1.0) * tuning::kPredictorRotationAngle;
+      ++rotations_;
+    } else if (attempt_ > 0) {
+      r_ *= tuning::kStepShrink;
+      if (attempt_ > tuning::kMaxStepRetries || r_ < tuning::kMinStep) return false;
+    }
+    return true;
+  }
+
+  void failed(Failure f) noexcept {
+    ++counts_[static_cast<int>(f)];
+    last_ = f;
+    ++attempt_;
+  }
+
+  // Radius control after an accepted step whose tangent turned by `turn` (radians): aim at
+  // kTargetTurn per step; never grow after a retry or a hard corrector.
+  void accepted(double turn, int iterations) noexcept {
+    double factor = tuning::kTargetTurn / std::max(turn, 1e-12);
+    factor = std::clamp(factor, tuning::kStepShrink, tuning::kStepGrowth);
+    if (attempt_ > 0 || iterations > tuning::kNewtonEasyIterations) factor = std::min(factor, 1.0);
+    r_ = std::min(r_ * factor, max_step_);
+  }
+
+  Failure lastFailure() const noexcept { return last_; }
+
+  // Why the step was given up, from `cur` (lambda = mu / len).
+  std::string giveUpReason(const CurvePoint& cur, double len) const {
+    std::string counts;
+    for (int k = 1; k < static_cast<int>(Failure::kCount); ++k) {
+      if (counts_[k] == 0) continue;
+      if (!counts.empty()) counts += ", ";
+      counts += std::string(kFailureNames[k]) + " x" + std::to_string(counts_[k]);
+    }
+    return std::string(kFailureNames[static_cast<int>(last_)]) + ": no acceptable step from " +
+           fmtPoint(cur.z[0], cur.z[1]) + " (lambda " + fmt(cur.z[2] / len) + ") down to radius " +
+           fmt(r_ / tuning::kStepShrink) + " [" + counts + "]";
+  }
+
+ private:
+  double r_ = 0.0;
+  double max_step_ = 0.0;
+  int counts_[static_cast<int>(Failure::kCount)] = {};
+  Failure last_ = Failure::None;
+  int attempt_ = 0;    // attempts of this step so far (= failed ones once accepted)
+  int rotations_ = 0;  // predictor rotations tried this step
+};
+
+// Whether the curve still heads for B, checked after every accepted step.
+class ProgressMonitor {
+ public:
+  struct Verdict {
+    StatusCode code;
+    std::string reason;
+  };
+
+  ProgressMonitor(const ObstacleField& field, Vec2 start, Vec2 goal, double len,
+                  const TrackOptions& options)
+      : goal_(goal), len_(len), lambda_span_(options.lambda_span), best_dist_(len) {
+    // Escape box ("lambda range"): lambda is affine in position, so bounding the position
+    // bounds lambda.
+    box_ = field.extent();
+    auto grow = [&](Vec2 p) {
+      box_.min = {std::min(box_.min.x, p.x), std::min(box_.min.y, p.y)};
+      box_.max = {std::max(box_.max.x, p.x), std::max(box_.max.y, p.y)};
+    };
+    if (field.circleCount() == 0 && field.walls().empty()) box_ = {start, start};
+    grow(start);
+    grow(goal);
+    const double margin = tuning::kEscapeMargin * std::max({box_.width(), box_.height(), len});
+    box_.min = {box_.min.x - margin, box_.min.y - margin};
+    box_.max = {box_.max.x + margin, box_.max.y + margin};
+    stagnation_arc_ =
+        tuning::kStagnationArcFactor * len + tuning::kStagnationArcSlack * std::max(len, 1e-3);
+  }
+
+  // After the step of planar length `step_len` that reached `cur`.
+  [[gnu::always_inline]] std::optional<Verdict> after(const CurvePoint& cur, double step_len) {
+    // Escape ("lambda diverged").
+    const double lam = cur.z[2] / len_;
+    const bool lambda_out = lambda_span_ > 0.0 && (lam < -lambda_span_ || lam > 1.0 + lambda_span_);
+    if (lambda_out || !box_.contains({cur.z[0], cur.z[1]}) || !std::isfinite(cur.z[2])) {
+      return Verdict{StatusCode::LambdaDiverged,
+                     std::string(lambda_out ? "lambda left [-span, 1 + span]"
+                                            : "curve left the region around the map") +
+                         " at " + fmtPoint(cur.z[0], cur.z[1]) + " (lambda " +
+                         fmt(cur.z[2] / len_) + ")"};
+    }
+    // Stagnation / cycling: no progress toward B over a window.
+    const double dist = std::hypot(cur.z[0] - goal_.x, cur.z[1] - goal_.y);
+    if (dist < best_dist_) {
+      best_dist_ = dist;
+      arc_since_best_ = 0.0;
+      steps_since_best_ = 0;
+      return std::nullopt;
+    }
+    arc_since_best_ += step_len;
+    ++steps_since_best_;
+    if (arc_since_best_ > stagnation_arc_ || steps_since_best_ > tuning::kStagnationSteps) {
+      return Verdict{StatusCode::Stagnation,
+                     "no progress toward the goal over " + std::to_string(steps_since_best_) +
+                         " steps (arc " + fmt(arc_since_best_) + "), closest " + fmt(best_dist_) +
+                         ", now at " + fmtPoint(cur.z[0], cur.z[1]) + " (lambda " +
+                         fmt(cur.z[2] / len_) + ")"};
+    }
+    return std::nullopt;
+  }
+
+ private:
+  Vec2 goal_;
+  double len_;
+  double lambda_span_;
+  Bounds box_;
+  double stagnation_arc_ = 0.0;
+  double best_dist_;
+  double arc_since_best_ = 0.0;
+  std::uint32_t steps_since_best_ = 0;
 };
 
 TrackResult fail(TrackResult r, StatusCode code, std::string reason) {
@@ -193,36 +423,35 @@ TrackResult fail(TrackResult r, StatusCode code, std::string reason) {
   return r;
 }
 
-}  // namespace
+// The production hook: no fault, compiled away.
+struct NoFaults {
+  Failure operator()(std::uint32_t /*step*/, Failure f) const noexcept { return f; }
+};
 
-Homotopy Homotopy::make(const ObstacleField& field, Vec2 start, Vec2 goal) {
-  Homotopy h;
-  h.start = start;
-  h.goal = goal;
-  const double dx = goal.x - start.x;
-  const double dy = goal.y - start.y;
-  // Quadrant rule: with (-4, -1) for dx*dy >= 0 and (4, 1) otherwise,
-  // f1(A) = dy - m1 dx has |f1(A)| = |dy| + 4|dx| > 0 whenever A != B.
-  if (dx * dy >= 0.0) {
-    h.m1 = -4.0;
-    h.m2 = -1.0;
-  } else {
-    h.m1 = 4.0;
-    h.m2 = 1.0;
+// The test hook of tracker_faults.hpp.
+struct FaultsFrom {
+  Failure failure;
+  std::uint32_t from_step;
+  Failure operator()(std::uint32_t step, Failure f) const noexcept {
+    return step >= from_step ? failure : f;
   }
-  h.q = field.evaluate(goal).w;  // Q = W(a, b) (eq. 4)
-  h.f1_start = h.l1(start.x, start.y);
-  h.f2_start = h.f2(start.x, start.y, field.evaluate(start));
-  h.leg_length = std::hypot(dx, dy);
-  return h;
+};
+
+// An A -> B request the tracker refuses before any step, or nullopt.
+std::optional<std::string> badInput(Vec2 start, Vec2 goal, const TrackOptions& options,
+                                    const FieldSample& s0, const FieldSample& sg) {
+  if (s0.blocked()) return "start " + fmtPoint(start.x, start.y) + " lies in a prohibited area";
+  if (sg.blocked()) return "goal " + fmtPoint(goal.x, goal.y) + " lies in a prohibited area";
+  if (options.keep_inside &&
+      (!options.keep_inside->contains(start) || !options.keep_inside->contains(goal))) {
+    return "start or goal outside keep_inside";
+  }
+  return std::nullopt;
 }
 
-std::array<double, 3> Homotopy::tangent(const FieldSample& s) const noexcept {
-  return cross3(gradH1(), gradH2(s));
-}
-
-TrackResult trackCurve(const ObstacleField& field, Vec2 start, Vec2 goal,
-                       const TrackOptions& options, const StopCondition& stop) {
+template <typename Faults>
+TrackResult trace(const ObstacleField& field, Vec2 start, Vec2 goal, const TrackOptions& options,
+                  const StopCondition& stop, const Faults& faults) {
   TrackResult res;
   if (!std::isfinite(start.x) || !std::isfinite(start.y) || !std::isfinite(goal.x) ||
       !std::isfinite(goal.y)) {
@@ -234,47 +463,21 @@ TrackResult trackCurve(const ObstacleField& field, Vec2 start, Vec2 goal,
   const FieldSample s0 = field.evaluate(start);
   const FieldSample sg = field.evaluate(goal);
   res.evaluations = 2;
-  if (s0.blocked()) {
-    return fail(std::move(res), StatusCode::InvalidRequest,
-                "start " + fmtPoint(start.x, start.y) + " lies in a prohibited area");
-  }
-  if (sg.blocked()) {
-    return fail(std::move(res), StatusCode::InvalidRequest,
-                "goal " + fmtPoint(goal.x, goal.y) + " lies in a prohibited area");
-  }
-  if (options.keep_inside &&
-      (!options.keep_inside->contains(start) || !options.keep_inside->contains(goal))) {
-    return fail(std::move(res), StatusCode::InvalidRequest, "start or goal outside keep_inside");
+  if (auto why = badInput(start, goal, options, s0, sg)) {
+    return fail(std::move(res), StatusCode::InvalidRequest, std::move(*why));
   }
 
   const Homotopy hm = Homotopy::make(field, start, goal);
-  Tracer tr(field, hm, options);
-  tr.evaluations = res.evaluations + 2;
+  Stepper stepper(field, hm, options);
+  stepper.evaluations = res.evaluations + 2;
   const double len = hm.leg_length;
   const std::uint32_t max_steps =
       options.max_steps > 0 ? options.max_steps : tuning::kDefaultMaxSteps;
-  const double max_step =
-      options.max_step > 0.0 ? options.max_step : std::min(tuning::kMaxStep, 0.25 * len);
-  double r = options.initial_step > 0.0 ? options.initial_step
-                                        : std::min(tuning::kInitialStep, 0.25 * len);
-  r = std::min(r, max_step);
-
-  // Escape box ("lambda range"): lambda is affine in position, so bounding the position
-  // bounds lambda.
-  Bounds box = field.extent();
-  auto grow = [&](Vec2 p) {
-    box.min = {std::min(box.min.x, p.x), std::min(box.min.y, p.y)};
-    box.max = {std::max(box.max.x, p.x), std::max(box.max.y, p.y)};
-  };
-  if (field.circleCount() == 0 && field.walls().empty()) box = {start, start};
-  grow(start);
-  grow(goal);
-  const double margin = tuning::kEscapeMargin * std::max({box.width(), box.height(), len});
-  box.min = {box.min.x - margin, box.min.y - margin};
-  box.max = {box.max.x + margin, box.max.y + margin};
+  StepController control(options, len);
+  ProgressMonitor progress(field, start, goal, len, options);
 
   auto finish = [&](StatusCode code, std::string reason) {
-    res.evaluations = tr.evaluations;
+    res.evaluations = stepper.evaluations;
     res.length = polylineLength(res.points);
     res.status = code;
     res.reason = std::move(reason);
@@ -284,9 +487,9 @@ TrackResult trackCurve(const ObstacleField& field, Vec2 start, Vec2 goal,
   res.points.push_back(start);
   res.lambdas.push_back(0.0);
 
-  Tracer::Point cur{{start.x, start.y, 0.0}, s0};
+  CurvePoint cur{{start.x, start.y, 0.0}, s0};
   V3 t;
-  if (!tr.unitTangent(s0, t)) {
+  if (!hm.unitTangent(s0, t)) {
     return finish(StatusCode::SingularJacobian,
                   "tangent vanishes at the start (grad H1 parallel to grad H2)");
   }
@@ -297,12 +500,6 @@ TrackResult trackCurve(const ObstacleField& field, Vec2 start, Vec2 goal,
     const bool flip = std::abs(t[2]) > 1e-12 ? t[2] < 0.0 : toward < 0.0;
     if (flip) t = {-t[0], -t[1], -t[2]};
   }
-
-  double best_dist = len;
-  double arc_since_best = 0.0;
-  std::uint32_t steps_since_best = 0;
-  const double stagnation_arc =
-      tuning::kStagnationArcFactor * len + tuning::kStagnationArcSlack * std::max(len, 1e-3);
 
   for (;;) {
     if (res.steps % tuning::kStopPollInterval == 0) {
@@ -319,171 +516,67 @@ TrackResult trackCurve(const ObstacleField& field, Vec2 start, Vec2 goal,
                                                ", lambda " + fmt(cur.z[2] / len));
     }
 
-    int fail_counts[static_cast<int>(Failure::kCount)] = {};
-    Failure last = Failure::None;
-    Tracer::Point next{};
-    V3 t_next{};
-    int iterations = 0;
-    bool landed = false;
-    int attempt = 0;
-    int rotations = 0;  // predictor rotations tried this step
-    double turn_angle = 0.0;
-    for (;; ++attempt) {
-      turn_angle = 0.0;
-      if (attempt > 0 && last == Failure::PredictorBlocked &&
-          rotations < tuning::kPredictorRotations) {
-        // Predictor in a prohibited area: first try the same radius rotated by +-45 degrees
-        // in the x-y plane (the curve hugs the obstacle and the tangent points into it).
-        turn_angle = (rotations % 2 == 0 ? 1.0 : -1.0) * tuning::kPredictorRotationAngle;
-        ++rotations;
-      } else if (attempt > 0) {
-        r *= tuning::kStepShrink;
-        if (attempt > tuning::kMaxStepRetries || r < tuning::kMinStep) {
-          std::string counts;
-          for (int k = 1; k < static_cast<int>(Failure::kCount); ++k) {
-            if (fail_counts[k] == 0) continue;
-            if (!counts.empty()) counts += ", ";
-            counts += std::string(kFailureNames[k]) + " x" + std::to_string(fail_counts[k]);
-          }
-          return finish(statusOf(last), std::string(kFailureNames[static_cast<int>(last)]) +
-                                            ": no acceptable step from " +
-                                            fmtPoint(cur.z[0], cur.z[1]) + " (lambda " +
-                                            fmt(cur.z[2] / len) + ") down to radius " +
-                                            fmt(r / tuning::kStepShrink) + " [" + counts + "]");
-        }
+    control.beginStep();
+    Attempt a;
+    for (;;) {
+      double turn_angle = 0.0;
+      if (!control.nextAttempt(turn_angle)) {
+        return finish(statusOf(control.lastFailure()), control.giveUpReason(cur, len));
       }
-      // Predictor (eq. 12), optionally rotated in the x-y plane.
-      V3 dir = t;
-      if (turn_angle != 0.0) {
-        const double cs = std::cos(turn_angle), sn = std::sin(turn_angle);
-        dir = {cs * t[0] - sn * t[1], sn * t[0] + cs * t[1], t[2]};
-      }
-      const V3 zp{cur.z[0] + r * dir[0], cur.z[1] + r * dir[1], cur.z[2] + r * dir[2]};
-      Failure f = tr.correct(cur.z, r, zp, next, iterations);
-      if (options.fault != TrackOptions::Fault::None && res.steps >= options.fault_step) {
-        switch (options.fault) {
-          case TrackOptions::Fault::PredictorBlocked:
-            f = Failure::PredictorBlocked;
-            break;
-          case TrackOptions::Fault::CorrectorDiverged:
-            f = Failure::Diverged;
-            break;
-          case TrackOptions::Fault::SingularJacobian:
-            f = Failure::Singular;
-            break;
-          case TrackOptions::Fault::Reversion:
-            f = Failure::Backward;
-            break;
-          case TrackOptions::Fault::None:
-            break;
-        }
-      }
-      if (f == Failure::None) {
-        const V3 chord{next.z[0] - cur.z[0], next.z[1] - cur.z[1], next.z[2] - cur.z[2]};
-        const double chord_len = norm3(chord);
-        const double cos_chord = dot3(chord, t) / chord_len;
-        if (!(cos_chord > 0.0)) {
-          f = Failure::Backward;  // converged back onto the traced part of the curve
-        } else if (cos_chord < tuning::kMinChordCos) {
-          f = Failure::Turn;
-        } else if (!tr.unitTangent(next.s, t_next)) {
-          f = Failure::Singular;
-        } else {
-          if (dot3(t_next, t) < 0.0) t_next = {-t_next[0], -t_next[1], -t_next[2]};
-          if (dot3(t_next, t) < tuning::kMinTangentCos) f = Failure::Turn;
-        }
-        // Reaching B: land exactly on it. Either the chord crosses lambda = 1, or it passes
-        // close to B (the curve can touch lambda = 1 near B and cross it twice within one
-        // step, which no sign test sees). Newton on (f1, f2) = 0 decides whether the root
-        // there is B or another intersection of the curve with L1.
-        if (f == Failure::None) {
-          const double g0 = cur.z[2] - len;
-          const double g1 = next.z[2] - len;
-          const Vec2 c0{cur.z[0], cur.z[1]}, c1{next.z[0], next.z[1]};
-          const bool crosses = (g0 < 0.0) != (g1 < 0.0) || g1 == 0.0;
-          const double near2 = segmentPointDistanceSquared(c0, c1, goal);
-          const double chord2 = (c1.x - c0.x) * (c1.x - c0.x) + (c1.y - c0.y) * (c1.y - c0.y);
-          if (crosses || near2 <= 0.25 * chord2) {
-            bool at_goal;
-            if (crosses) {
-              const double u = g0 / (g0 - g1);
-              at_goal = tr.landsOnGoal(cur.z[0] + u * (next.z[0] - cur.z[0]),
-                                       cur.z[1] + u * (next.z[1] - cur.z[1]));
-            } else {
-              // Passing B within half a chord with lambda ~ 1: B is on this curve.
-              at_goal = std::abs(g1) < 0.5 * r + std::sqrt(chord2);
-            }
-            if (at_goal) {
-              if (field.segmentFree(c0, goal)) {
-                landed = true;
-              } else {
-                f = Failure::ChordBlocked;
-              }
-            }
-          }
-        }
-        if (f == Failure::None && !landed && !tr.inside(next.z[0], next.z[1])) {
-          f = Failure::Outside;
-        }
-        if (f == Failure::None && !landed &&
-            !field.segmentFree({cur.z[0], cur.z[1]}, {next.z[0], next.z[1]})) {
-          f = Failure::ChordBlocked;
-        }
-      }
-      if (f == Failure::None) break;
-      ++fail_counts[static_cast<int>(f)];
-      last = f;
+      a = stepper.predictAndCorrect(cur, t, control.radius(), turn_angle);
+      a.failure = faults(res.steps, a.failure);
+      if (a.failure == Failure::None) stepper.accept(cur, t, control.radius(), a);
+      if (a.failure == Failure::None) break;
+      control.failed(a.failure);
     }
 
     ++res.steps;
-    if (landed) {
+    if (a.landed) {
       res.points.push_back(goal);
       res.lambdas.push_back(1.0);
       return finish(StatusCode::Ok, "");
     }
+    const CurvePoint& next = a.next;
     const double step_len = std::hypot(next.z[0] - cur.z[0], next.z[1] - cur.z[1]);
     res.points.push_back({next.z[0], next.z[1]});
     res.lambdas.push_back(next.z[2] / len);
-
-    // Radius control: aim at a tangent turn of kTargetTurn per step.
-    const double turn = std::acos(std::clamp(dot3(t_next, t), -1.0, 1.0));
-    double factor = tuning::kTargetTurn / std::max(turn, 1e-12);
-    factor = std::clamp(factor, tuning::kStepShrink, tuning::kStepGrowth);
-    if (attempt > 0 || iterations > tuning::kNewtonEasyIterations) factor = std::min(factor, 1.0);
-    r = std::min(r * factor, max_step);
-
+    control.accepted(std::acos(std::clamp(dot3(a.tangent, t), -1.0, 1.0)), a.iterations);
     cur = next;
-    t = t_next;
-
-    // Escape ("lambda diverged").
-    const double lam = cur.z[2] / len;
-    const bool lambda_out = options.lambda_span > 0.0 &&
-                            (lam < -options.lambda_span || lam > 1.0 + options.lambda_span);
-    if (lambda_out || !box.contains({cur.z[0], cur.z[1]}) || !std::isfinite(cur.z[2])) {
-      return finish(StatusCode::LambdaDiverged,
-                    std::string(lambda_out ? "lambda left [-span, 1 + span]"
-                                           : "curve left the region around the map") +
-                        " at " + fmtPoint(cur.z[0], cur.z[1]) + " (lambda " + fmt(cur.z[2] / len) +
-                        ")");
-    }
-    // Stagnation / cycling: no progress toward B over a window.
-    const double dist = std::hypot(cur.z[0] - goal.x, cur.z[1] - goal.y);
-    if (dist < best_dist) {
-      best_dist = dist;
-      arc_since_best = 0.0;
-      steps_since_best = 0;
-    } else {
-      arc_since_best += step_len;
-      ++steps_since_best;
-      if (arc_since_best > stagnation_arc || steps_since_best > tuning::kStagnationSteps) {
-        return finish(StatusCode::Stagnation,
-                      "no progress toward the goal over " + std::to_string(steps_since_best) +
-                          " steps (arc " + fmt(arc_since_best) + "), closest " + fmt(best_dist) +
-                          ", now at " + fmtPoint(cur.z[0], cur.z[1]) + " (lambda " +
-                          fmt(cur.z[2] / len) + ")");
-      }
+    t = a.tangent;
+    if (auto verdict = progress.after(cur, step_len)) {
+      return finish(verdict->code, std::move(verdict->reason));
     }
   }
 }
 
+Failure failureOf(detail::InjectedFault fault) {
+  switch (fault) {
+    case detail::InjectedFault::PredictorBlocked:
+      return Failure::PredictorBlocked;
+    case detail::InjectedFault::CorrectorDiverged:
+      return Failure::Diverged;
+    case detail::InjectedFault::SingularJacobian:
+      return Failure::Singular;
+    case detail::InjectedFault::Reversion:
+      return Failure::Backward;
+  }
+  return Failure::Diverged;
+}
+
+}  // namespace
+
+TrackResult trackCurve(const ObstacleField& field, Vec2 start, Vec2 goal,
+                       const TrackOptions& options, const StopCondition& stop) {
+  return trace(field, start, goal, options, stop, NoFaults{});
+}
+
+namespace detail {
+
+TrackResult trackCurveWithFault(const ObstacleField& field, Vec2 start, Vec2 goal,
+                                const TrackOptions& options, const StopCondition& stop,
+                                InjectedFault fault, std::uint32_t from_step) {
+  return trace(field, start, goal, options, stop, FaultsFrom{failureOf(fault), from_step});
+}
+
+}  // namespace detail
 }  // namespace hppm::common

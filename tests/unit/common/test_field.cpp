@@ -70,8 +70,13 @@ TEST(Field, GradientMatchesFiniteDifferencesCircles) {
 }
 
 TEST(Field, GradientMatchesFiniteDifferencesWalls) {
+  // The walls legs are traced with (split and signed by the side of AB, magnitudes from the
+  // rule) and the same walls with overridden magnitudes.
   const Bounds rect{{0.0, 0.0}, {1.0, 0.8}};
-  const auto walls = confiningWalls(rect, {0.01, -0.02, 0.03, -0.04});
+  std::vector<SuperellipseWall> walls = detail::legWalls(rect, {0.1, 0.2}, {0.9, 0.6}, {});
+  for (const SuperellipseWall& w : detail::legWalls(rect, {0.1, 0.7}, {0.8, 0.1}, {0.03, 0.02})) {
+    walls.push_back(w);
+  }
   ObstacleField f({}, {}, walls);
   for (double x : {0.05, 0.3, 0.5, 0.93}) {
     for (double y : {0.04, 0.2, 0.4, 0.75}) expectGradientMatches(f, x, y);
@@ -101,25 +106,6 @@ TEST(Field, ProhibitedAreasAreReportedNotNaN) {
   if (!s.blocked()) {
     EXPECT_TRUE(std::isfinite(s.w));
     EXPECT_TRUE(std::isfinite(s.wx));
-  }
-}
-
-TEST(Field, ConfiningWallsLeaveTheRectangleFree) {
-  const Bounds rect{{-2.0, 1.0}, {3.0, 2.5}};
-  const auto walls = confiningWalls(rect, {1, 1, 1, 1});
-  ObstacleField f({}, {}, walls);
-  for (int i = 0; i <= 50; ++i) {
-    for (int j = 0; j <= 50; ++j) {
-      const double x = rect.min.x + rect.width() * i / 50.0;
-      const double y = rect.min.y + rect.height() * j / 50.0;
-      EXPECT_FALSE(f.evaluate(x, y).blocked()) << x << ", " << y;
-    }
-  }
-  // Outside, beyond the gap, every side and every corner is prohibited.
-  const double g = 0.01;
-  for (Vec2 p : {Vec2{0.5, 1.0 - g}, Vec2{3.0 + g, 2.0}, Vec2{0.5, 2.5 + g}, Vec2{-2.0 - g, 2.0},
-                 Vec2{-2.0 - g, 1.0 - g}, Vec2{3.0 + g, 2.5 + g}}) {
-    EXPECT_TRUE(f.evaluate(p).blocked()) << p.x << ", " << p.y;
   }
 }
 
@@ -201,6 +187,30 @@ TEST(Repulsion, LegWallsAreSplitWhereTheLineLeavesAndSignedBySide) {
     for (int j = 0; j <= 40; ++j) {
       EXPECT_FALSE(f.evaluate(i / 40.0, j / 40.0).blocked()) << i << ", " << j;
     }
+  }
+  // Beyond the gap, every side and every corner is prohibited: the walls close the region.
+  const double g = 0.01;
+  for (Vec2 p : {Vec2{0.5, -g}, Vec2{1.0 + g, 0.5}, Vec2{0.5, 1.0 + g}, Vec2{-g, 0.5}, Vec2{-g, -g},
+                 Vec2{1.0 + g, 1.0 + g}, Vec2{-g, 1.0 + g}, Vec2{1.0 + g, -g},
+                 Vec2{-g, 0.2} /* where AB crosses the left side: the split's junction */}) {
+    EXPECT_TRUE(f.evaluate(p).blocked()) << p.x << ", " << p.y;
+  }
+  // The same holds for a non-square rectangle and a line parallel to a side.
+  const Bounds wide{{-2.0, 1.0}, {3.0, 2.5}};
+  const ObstacleField h({}, {}, detail::legWalls(wide, {-1.0, 2.0}, {2.0, 2.0}, {}));
+  for (int i = 0; i <= 50; ++i) {
+    for (int j = 0; j <= 50; ++j) {
+      const double x = wide.min.x + wide.width() * i / 50.0;
+      const double y = wide.min.y + wide.height() * j / 50.0;
+      EXPECT_FALSE(h.evaluate(x, y).blocked()) << x << ", " << y;
+    }
+  }
+  // (1% of the longer side out: at the junctions of a split side the pieces' rounded ends
+  // leave the face up to ~0.33% of it farther out, still closed.)
+  const double gw = 0.01 * 5.0;
+  for (Vec2 p : {Vec2{0.5, 1.0 - gw}, Vec2{3.0 + gw, 2.0}, Vec2{0.5, 2.5 + gw},
+                 Vec2{-2.0 - gw, 2.0}, Vec2{-2.0 - gw, 1.0 - gw}, Vec2{3.0 + gw, 2.5 + gw}}) {
+    EXPECT_TRUE(h.evaluate(p).blocked()) << p.x << ", " << p.y;
   }
   // Each piece's face (the boundary point nearest its centre) is on the side of AB that
   // matches its sign, as for the obstacles.

@@ -9,10 +9,14 @@
 #include "hppm/common/map.hpp"
 #include "hppm/common/path_validator.hpp"
 #include "hppm/common/tracker.hpp"
+#include "numerics/homotopy.hpp"
 #include "numerics/repulsion.hpp"
+#include "numerics/tracker_faults.hpp"
 
 namespace hppm::common {
 namespace {
+
+using detail::Homotopy;
 
 const Bounds kUnit{{0.0, 0.0}, {1.0, 1.0}};
 
@@ -41,35 +45,46 @@ TEST(Homotopy, SlopesByQuadrantKeepF1OfStartNonZero) {
       EXPECT_EQ(h.m2, 1.0);
     }
     EXPECT_NEAR(std::abs(h.f1_start), std::abs(dy) + 4.0 * std::abs(dx), 1e-15);
-    // B solves f1 = f2 = 0; A solves H(., 0) = 0 (eq. 6).
+    EXPECT_EQ(h.leg_length, distance(a, b));
+    // B solves f1 = f2 = 0; A solves H(., lambda = 0) = 0 and B H(., lambda = 1) = 0 (eq. 6),
+    // in the tracker's frame mu = lambda |AB|.
     EXPECT_EQ(h.l1(b.x, b.y), 0.0);
-    EXPECT_DOUBLE_EQ(h.h1(a.x, a.y, 0.0), 0.0);
+    EXPECT_DOUBLE_EQ(h.h1({a.x, a.y, 0.0}), 0.0);
+    EXPECT_NEAR(h.h1({b.x, b.y, h.leg_length}), 0.0, 1e-14);
+    EXPECT_NEAR(h.h2({b.x, b.y, h.leg_length}, empty.evaluate(b)), 0.0, 1e-14);
   }
 }
 
-TEST(Homotopy, GradientsMatchFiniteDifferences) {
+TEST(Homotopy, TrackerGradientsMatchFiniteDifferencesAndTheTangentIsOrthogonal) {
+  // The gradients and the tangent the tracker's corrector and predictor use, in (x, y, mu).
   const Vec2 a{0.1, 0.15}, b{0.85, 0.9};
   const ObstacleField f = legField({{0.5, 0.45, 0.05}, {0.3, 0.6, 0.04}}, a, b);
   const Homotopy h = Homotopy::make(f, a, b);
-  const double x = 0.62, y = 0.41, lam = 0.3, e = 1e-6;
+  const double x = 0.62, y = 0.41, mu = 0.3 * h.leg_length, e = 1e-6;
   const FieldSample s = f.evaluate(x, y);
-  const auto g2 = h.gradH2(s);
-  const double dx =
-      (h.h2(x + e, y, lam, f.evaluate(x + e, y)) - h.h2(x - e, y, lam, f.evaluate(x - e, y))) /
-      (2 * e);
-  const double dy =
-      (h.h2(x, y + e, lam, f.evaluate(x, y + e)) - h.h2(x, y - e, lam, f.evaluate(x, y - e))) /
-      (2 * e);
-  const double dl = (h.h2(x, y, lam + e, s) - h.h2(x, y, lam - e, s)) / (2 * e);
-  EXPECT_NEAR(g2[0], dx, 1e-6);
-  EXPECT_NEAR(g2[1], dy, 1e-6);
-  EXPECT_NEAR(g2[2], dl, 1e-6);
-  const auto g1 = h.gradH1();
-  EXPECT_NEAR(g1[2], (h.h1(x, y, lam + e) - h.h1(x, y, lam - e)) / (2 * e), 1e-8);
-  // The tangent is orthogonal to both gradients.
-  const auto t = h.tangent(s);
-  EXPECT_NEAR(t[0] * g1[0] + t[1] * g1[1] + t[2] * g1[2], 0.0, 1e-9);
-  EXPECT_NEAR(t[0] * g2[0] + t[1] * g2[1] + t[2] * g2[2], 0.0, 1e-9);
+  const detail::V3 g1 = h.gradH1();
+  const detail::V3 g2 = h.gradH2(s);
+  auto h2 = [&](double px, double py, double pmu) {
+    return h.h2({px, py, pmu}, f.evaluate(px, py));
+  };
+  EXPECT_NEAR(g2[0], (h2(x + e, y, mu) - h2(x - e, y, mu)) / (2 * e), 1e-6);
+  EXPECT_NEAR(g2[1], (h2(x, y + e, mu) - h2(x, y - e, mu)) / (2 * e), 1e-6);
+  EXPECT_NEAR(g2[2], (h2(x, y, mu + e) - h2(x, y, mu - e)) / (2 * e), 1e-6);
+  EXPECT_NEAR(g1[0], (h.h1({x + e, y, mu}) - h.h1({x - e, y, mu})) / (2 * e), 1e-8);
+  EXPECT_NEAR(g1[1], (h.h1({x, y + e, mu}) - h.h1({x, y - e, mu})) / (2 * e), 1e-8);
+  EXPECT_NEAR(g1[2], (h.h1({x, y, mu + e}) - h.h1({x, y, mu - e})) / (2 * e), 1e-8);
+  detail::V3 t{};
+  ASSERT_TRUE(h.unitTangent(s, t));
+  EXPECT_NEAR(detail::norm3(t), 1.0, 1e-15);
+  EXPECT_NEAR(detail::dot3(t, g1), 0.0, 1e-12);
+  EXPECT_NEAR(detail::dot3(t, g2), 0.0, 1e-12);
+  // Parallel gradients: no tangent (a singular point).
+  FieldSample parallel = s;
+  parallel.wx = h.m1 - h.m2;
+  parallel.wy = 0.0;
+  Homotopy flat = h;
+  flat.dh2_dmu = flat.dh1_dmu;
+  EXPECT_FALSE(flat.unitTangent(parallel, t));
 }
 
 TEST(Tracker, EmptyMapTracesTheStraightSegmentAndLandsOnB) {
@@ -124,15 +139,16 @@ TEST(Tracker, GoesRoundAnObstacleOnTheLine) {
   for (std::size_t i = 2; i < r.points.size(); ++i) {
     EXPECT_GT(dot(r.points[i] - r.points[i - 1], r.points[i - 1] - r.points[i - 2]), 0.0) << i;
   }
-  // Every vertex before the landing lies on the homotopy curve (eq. 6 residuals).
+  // Every vertex before the landing lies on the homotopy curve (eq. 6 residuals, the
+  // tracker's own functions, within its eq. 14 tolerance as a distance).
   const Homotopy h = Homotopy::make(f, a, b);
   for (std::size_t i = 0; i + 1 < r.points.size(); ++i) {
     const Vec2 p = r.points[i];
     const FieldSample s = f.evaluate(p);
-    EXPECT_LT(std::abs(h.h1(p.x, p.y, r.lambdas[i])), 1e-5) << i;
-    EXPECT_LT(std::abs(h.h2(p.x, p.y, r.lambdas[i], s)),
-              1e-5 * std::max(1.0, std::hypot(s.wx, s.wy)))
-        << i;
+    const detail::V3 z{p.x, p.y, r.lambdas[i] * h.leg_length};
+    EXPECT_LT(std::abs(h.h1(z)), 1e-6 * h.grad_h1_xy) << i;
+    const detail::V3 g2 = h.gradH2(s);
+    EXPECT_LT(std::abs(h.h2(z, s)), 1e-6 * std::hypot(g2[0], g2[1])) << i;
   }
 }
 
@@ -274,21 +290,29 @@ TEST(TrackerFailure, UnreachableToleranceIsCorrectorDiverged) {
 TEST(TrackerFailure, InjectedFaultsMapToTheirStatus) {
   const Vec2 a{0.1, 0.1}, b{0.9, 0.9};
   const ObstacleField f = legField({{0.5, 0.5, 0.1}}, a, b);
-  const std::pair<TrackOptions::Fault, StatusCode> cases[] = {
-      {TrackOptions::Fault::PredictorBlocked, StatusCode::PredictorBlocked},
-      {TrackOptions::Fault::CorrectorDiverged, StatusCode::CorrectorDiverged},
-      {TrackOptions::Fault::SingularJacobian, StatusCode::SingularJacobian},
-      {TrackOptions::Fault::Reversion, StatusCode::Reversion},
+  const std::pair<detail::InjectedFault, StatusCode> cases[] = {
+      {detail::InjectedFault::PredictorBlocked, StatusCode::PredictorBlocked},
+      {detail::InjectedFault::CorrectorDiverged, StatusCode::CorrectorDiverged},
+      {detail::InjectedFault::SingularJacobian, StatusCode::SingularJacobian},
+      {detail::InjectedFault::Reversion, StatusCode::Reversion},
   };
+  const TrackResult clean = trackCurve(f, a, b, {}, {});
+  ASSERT_EQ(clean.status, StatusCode::Ok);
   for (auto [fault, code] : cases) {
-    TrackOptions opt;
-    opt.fault = fault;
-    opt.fault_step = 3;
-    const TrackResult r = trackCurve(f, a, b, opt, {});
+    const TrackResult r = detail::trackCurveWithFault(f, a, b, {}, {}, fault, 3);
     EXPECT_EQ(r.status, code) << r.reason;
     EXPECT_EQ(r.steps, 3u);
     EXPECT_FALSE(r.reason.empty());
+    // The steps before the fault are the production tracker's, bit for bit.
+    ASSERT_EQ(r.points.size(), 4u);
+    for (std::size_t i = 0; i < r.points.size(); ++i) EXPECT_EQ(r.points[i], clean.points[i]);
   }
+  // A fault that never comes into effect leaves the trace exactly as trackCurve's.
+  const TrackResult late = detail::trackCurveWithFault(
+      f, a, b, {}, {}, detail::InjectedFault::Reversion, clean.steps + 1);
+  EXPECT_EQ(late.status, StatusCode::Ok);
+  EXPECT_EQ(late.points, clean.points);
+  EXPECT_EQ(late.evaluations, clean.evaluations);
 }
 
 TEST(Tracker, ChordsStayFreeOnACluttered_field) {

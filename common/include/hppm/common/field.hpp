@@ -14,7 +14,6 @@
 /// inert entries, evaluated by a branch-free loop with independent accumulators. An
 /// ObstacleField is immutable after construction and thread-safe to share.
 
-#include <array>
 #include <cstddef>
 #include <memory>
 #include <span>
@@ -36,11 +35,6 @@ struct SuperellipseWall {
   int eta = 4;         ///< corner exponent; R uses the power 2*eta (eta >= 1)
   double p = 0.0;      ///< repulsion parameter p_j
 };
-
-/// Four walls just outside `rect` (gap tuning::kWallGap) that confine it: their prohibited
-/// areas overlap at the corners and none reaches into the closed rectangle. Order: bottom,
-/// right, top, left; `p` gives the repulsion of each in that order.
-std::array<SuperellipseWall, 4> confiningWalls(const Bounds& rect, std::array<double, 4> p);
 
 /// One evaluation of the field at a point.
 struct FieldSample {

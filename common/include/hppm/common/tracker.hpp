@@ -15,9 +15,8 @@
 /// The tracker works in (x, y, mu) with mu = lambda * |AB|, so that position and the
 /// homotopy parameter are commensurate in the sphere of eq. 11 (moving along AB by d changes
 /// mu by d when W = 0): a sphere of radius r then advances about r / sqrt(2) in the plane
-/// whatever the leg length.
+/// whatever the leg length. The homotopy in that frame: numerics/homotopy.hpp (private).
 
-#include <array>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -29,43 +28,6 @@
 #include "hppm/common/stop_condition.hpp"
 
 namespace hppm::common {
-
-/// The homotopy of one leg A -> B on one field.
-struct Homotopy {
-  Vec2 start;               ///< A
-  Vec2 goal;                ///< B
-  double m1 = -4.0;         ///< slope of L1
-  double m2 = -1.0;         ///< slope of L2
-  double q = 0.0;           ///< Q = W(B)
-  double f1_start = 0.0;    ///< f1(A)
-  double f2_start = 0.0;    ///< f2(A)
-  double leg_length = 0.0;  ///< |AB|
-
-  /// Builds the homotopy: slopes from the quadrant of B - A, Q = W(B), f_i(A).
-  /// Precondition: A != B and neither lies in a prohibited area of `field`.
-  static Homotopy make(const ObstacleField& field, Vec2 start, Vec2 goal);
-
-  double l1(double x, double y) const noexcept { return -y + m1 * (x - goal.x) + goal.y; }
-  double l2(double x, double y) const noexcept { return -y + m2 * (x - goal.x) + goal.y; }
-  /// f2 from a field sample taken at (x, y).
-  double f2(double x, double y, const FieldSample& s) const noexcept { return l2(x, y) + s.w - q; }
-  /// H1, H2 at (x, y, lambda) (eq. 6).
-  double h1(double x, double y, double lambda) const noexcept {
-    return l1(x, y) - (1.0 - lambda) * f1_start;
-  }
-  double h2(double x, double y, double lambda, const FieldSample& s) const noexcept {
-    return f2(x, y, s) - (1.0 - lambda) * f2_start;
-  }
-  /// lambda on H1 = 0 at (x, y).
-  double lambdaAt(double x, double y) const noexcept { return 1.0 - l1(x, y) / f1_start; }
-  /// grad H1 = (m1, -1, f1(A)) and grad H2 = (m2 + W_x, -1 + W_y, f2(A)) in (x, y, lambda).
-  std::array<double, 3> gradH1() const noexcept { return {m1, -1.0, f1_start}; }
-  std::array<double, 3> gradH2(const FieldSample& s) const noexcept {
-    return {m2 + s.wx, -1.0 + s.wy, f2_start};
-  }
-  /// Unnormalised tangent of {H1 = 0, H2 = 0} in (x, y, lambda): grad H1 x grad H2.
-  std::array<double, 3> tangent(const FieldSample& s) const noexcept;
-};
 
 /// Limits of one traced curve. 0 means the automatic value from tuning.hpp.
 struct TrackOptions {
@@ -81,17 +43,6 @@ struct TrackOptions {
   double lambda_span = 0.0;
   /// Eq. 14 tolerance (as a distance, see tuning::kNewtonTolerance); 0 = the paper's 1e-6.
   double newton_tolerance = 0.0;
-  /// Fault injection for tests: from step `fault_step` on, every attempt of a step fails
-  /// in the given way, which drives the retry machinery to the matching status.
-  enum class Fault : std::uint8_t {
-    None,
-    PredictorBlocked,
-    CorrectorDiverged,
-    SingularJacobian,
-    Reversion
-  };
-  Fault fault = Fault::None;
-  std::uint32_t fault_step = 0;
 };
 
 /// The outcome of tracing one curve.
