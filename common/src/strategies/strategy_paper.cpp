@@ -15,11 +15,13 @@
 #include <algorithm>
 #include <cmath>
 #include <iterator>
+#include <optional>
 #include <string>
 
 #include "hppm/common/tuning.hpp"
 #include "numerics/spatial_grid.hpp"
 #include "planner/prepared_map_data.hpp"
+#include "strategies/leg_rounds.hpp"
 #include "strategies/strategies.hpp"
 #include "strategies/strategy_aux.hpp"
 #include "strategies/strategy_legs.hpp"
@@ -42,115 +44,78 @@ PlanResult planPaper(const PreparedMapData& map, const PlanRequest& request,
   for (const AuxPoint& ap : auxPointsNewton(index, a, b, seeds)) waypoints.push_back(ap.p);
   waypoints.push_back(b);
 
-  // Segments in path order. A segment whose variants all fail is split at a new auxiliary
-  // point (N-R on FS/DT of that segment, seeded at its midpoint) and its halves are traced
-  // in the next round, at most kPaperMaxSubdivision times.
+  // Segments in path order (leg_rounds.hpp). A segment whose variants all fail is split at a
+  // new auxiliary point (N-R on FS/DT of that segment, seeded at its midpoint) and its halves
+  // are traced in the next round, at most kPaperMaxSubdivision times; then it is retried once
+  // on the whole map.
   constexpr std::size_t kVariants = std::size(tuning::kPaperVariants);
   struct Segment {
     Vec2 a, b;
     int depth = 0;
-    bool done = false;
-    Polyline curve;
     bool global = false;  // last resort: the whole map instead of a local one
   };
   std::vector<Segment> segs;
   for (std::size_t k = 1; k < waypoints.size(); ++k) {
-    segs.push_back({waypoints[k - 1], waypoints[k], 0, false, {}, false});
+    segs.push_back({waypoints[k - 1], waypoints[k], 0, false});
   }
-  std::uint32_t task_id = 0;
-  for (;;) {
-    std::vector<std::size_t> open;
-    for (std::size_t k = 0; k < segs.size(); ++k) {
-      if (!segs[k].done) open.push_back(k);
+  const std::uint32_t max_steps =
+      request.options.max_steps != 0 ? request.options.max_steps : tuning::kPaperLegMaxSteps;
+  auto tasks_of = [&](const Segment& sg, std::vector<LegTask>& tasks) {
+    const std::size_t variants = sg.global ? 1 : kVariants;
+    for (std::size_t v = 0; v < variants; ++v) {
+      LegTask t;
+      t.a = sg.a;
+      t.b = sg.b;
+      const tuning::PaperVariant& var = tuning::kPaperVariants[v];
+      const double margin = var.margin_factor * distance(t.a, t.b) + tuning::kPaperMarginAbs * L;
+      t.roi = sg.global ? space.bounds : legRegion(t.a, t.b, margin, space.bounds);
+      t.repulsion_scale = var.repulsion_scale;
+      t.max_steps = max_steps;
+      tasks.push_back(t);
     }
-    if (open.empty()) break;
-    std::vector<LegTask> tasks;
-    std::vector<std::size_t> first_task(segs.size(), 0), task_count(segs.size(), 0);
-    for (const std::size_t k : open) {
-      first_task[k] = tasks.size();
-      const std::size_t variants = segs[k].global ? 1 : kVariants;
-      task_count[k] = variants;
-      for (std::size_t v = 0; v < variants; ++v) {
-        LegTask t;
-        t.a = segs[k].a;
-        t.b = segs[k].b;
-        const tuning::PaperVariant& var = tuning::kPaperVariants[v];
-        const double margin = var.margin_factor * distance(t.a, t.b) + tuning::kPaperMarginAbs * L;
-        t.roi = segs[k].global ? space.bounds : legRegion(t.a, t.b, margin, space.bounds);
-        t.repulsion_scale = var.repulsion_scale;
-        t.max_steps =
-            request.options.max_steps != 0 ? request.options.max_steps : tuning::kPaperLegMaxSteps;
-        tasks.push_back(t);
-      }
+  };
+  auto settle = [&](const Segment& sg, const PieceRun& run) {
+    // The shortest successful variant (ties: the first).
+    const LegOutcome* best = nullptr;
+    for (const LegOutcome& o : run.outcomes) {
+      if (o.usable() && (best == nullptr || o.track.length < best->track.length)) best = &o;
     }
-    const std::vector<LegOutcome> out = runLegs(map, index, tasks, request.options, stop, executor);
-    for (std::size_t k = 0; k < out.size(); ++k) {
-      res.steps += out[k].track.steps;
-      res.submaps.push_back(legStats(task_id++, tasks[k], out[k]));
+    if (best != nullptr) return Settlement<Segment>::done(best->track.points);
+    std::vector<AuxPoint> mid;
+    if (!run.stopped && sg.depth < tuning::kPaperMaxSubdivision) {
+      mid = auxPointsNewton(index, sg.a, sg.b, 1, 0.1);
     }
-    const bool stopped = stop.check() != StatusCode::Ok;
-    std::vector<Segment> next;
-    for (std::size_t k = 0; k < segs.size(); ++k) {
-      Segment& sg = segs[k];
-      if (sg.done) {
-        next.push_back(std::move(sg));
-        continue;
-      }
-      const std::size_t base_task = first_task[k];
-      std::ptrdiff_t best = -1;
-      for (std::size_t v = 0; v < task_count[k]; ++v) {
-        const std::size_t t = base_task + v;
-        if (out[t].usable() &&
-            (best < 0 || out[t].track.length < out[static_cast<std::size_t>(best)].track.length)) {
-          best = static_cast<std::ptrdiff_t>(t);
-        }
-      }
-      if (best >= 0) {
-        sg.curve = out[static_cast<std::size_t>(best)].track.points;
-        sg.done = true;
-        next.push_back(std::move(sg));
-        continue;
-      }
-      std::vector<AuxPoint> mid;
-      if (!stopped && sg.depth < tuning::kPaperMaxSubdivision) {
-        mid = auxPointsNewton(index, sg.a, sg.b, 1, 0.1);
-      }
-      if (!mid.empty()) {
-        next.push_back({sg.a, mid.front().p, sg.depth + 1, false, {}, false});
-        next.push_back({mid.front().p, sg.b, sg.depth + 1, false, {}, false});
-        continue;
-      }
-      if (!stopped && !sg.global) {
-        // Last resort: the segment on the whole map, confined by the map's bounds only
-        // (the scheme of the paper's reference [7]).
-        sg.global = true;
-        next.push_back(std::move(sg));
-        continue;
-      }
-      // Report the rule's variant failure, keep all traces.
-      const LegOutcome& o = out[base_task];
-      res.status = o.track.status == StatusCode::Ok ? StatusCode::InvalidPath : o.track.status;
-      if (const StatusCode sc = stop.check(); sc != StatusCode::Ok) res.status = sc;
-      res.message =
-          "paper: segment (" + std::to_string(sg.a.x) + ", " + std::to_string(sg.a.y) + ") -> (" +
-          std::to_string(sg.b.x) + ", " + std::to_string(sg.b.y) + ") failed in all " +
-          std::to_string(kVariants) + " variants (repulsion x region) after " +
-          std::to_string(sg.depth) +
-          " subdivisions and on the whole map; last: " + std::string(statusName(o.track.status)) +
-          (o.track.reason.empty() ? std::string() : ": " + o.track.reason);
-      for (std::size_t v = 0; v < task_count[k]; ++v) {
-        const LegOutcome& f = out[base_task + v];
-        res.failed_tracks.push_back({f.track.points, f.track.status, f.track.reason});
-      }
-      return res;
+    if (!mid.empty()) {
+      return Settlement<Segment>::replace(
+          {{sg.a, mid.front().p, sg.depth + 1, false}, {mid.front().p, sg.b, sg.depth + 1, false}});
     }
-    segs.swap(next);
-  }
-  Polyline path{a};
-  for (const Segment& sg : segs) path.insert(path.end(), sg.curve.begin() + 1, sg.curve.end());
-  path.back() = b;
+    if (!run.stopped && !sg.global) {
+      // Last resort: the segment on the whole map, confined by the map's bounds only
+      // (the scheme of the paper's reference [7]).
+      return Settlement<Segment>::replace({{sg.a, sg.b, sg.depth, true}});
+    }
+    // Report the rule's variant failure, keep all traces.
+    const LegOutcome& o = run.outcomes.front();
+    res.status = o.track.status == StatusCode::Ok ? StatusCode::InvalidPath : o.track.status;
+    if (const StatusCode sc = stop.check(); sc != StatusCode::Ok) res.status = sc;
+    res.message =
+        "paper: segment (" + std::to_string(sg.a.x) + ", " + std::to_string(sg.a.y) + ") -> (" +
+        std::to_string(sg.b.x) + ", " + std::to_string(sg.b.y) + ") failed in all " +
+        std::to_string(kVariants) + " variants (repulsion x region) after " +
+        std::to_string(sg.depth) +
+        " subdivisions and on the whole map; last: " + std::string(statusName(o.track.status)) +
+        (o.track.reason.empty() ? std::string() : ": " + o.track.reason);
+    for (const LegOutcome& f : run.outcomes) {
+      res.failed_tracks.push_back({f.track.points, f.track.status, f.track.reason});
+    }
+    return Settlement<Segment>::fail();
+  };
+  std::optional<Polyline> path = traceInRounds(std::move(segs), a, tasks_of, settle, map, index,
+                                               request.options, stop, executor, res);
+  if (!path) return res;
+  path->back() = b;
   res.status = StatusCode::Ok;
-  res.path = std::move(path);
+  res.path = std::move(*path);
   return res;
 }
 

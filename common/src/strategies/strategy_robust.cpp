@@ -22,11 +22,13 @@
 #include <chrono>
 #include <cmath>
 #include <functional>
+#include <optional>
 #include <string>
 
 #include "hppm/common/tuning.hpp"
 #include "numerics/spatial_grid.hpp"
 #include "planner/prepared_map_data.hpp"
+#include "strategies/leg_rounds.hpp"
 #include "strategies/strategies.hpp"
 #include "strategies/strategy_aux.hpp"
 #include "strategies/strategy_grid.hpp"
@@ -44,14 +46,209 @@ bool exactlyFree(const CircleIndex& index, const Polyline& p) {
   return p.size() >= 2;
 }
 
+// A roadmap at one resolution: its path (exactly free lattice polyline) and that path
+// shortened, the corridor.
+struct Roadmap {
+  int level = 0;
+  std::optional<Polyline> path;
+  Polyline corridor;
+  StatusCode stop_code = StatusCode::Ok;
+};
+
+// The roadmap search of step 2 on one map, A -> B. Each refusal fills `res` (the final
+// answer) and returns nullopt.
+class RoadmapSearch {
+ public:
+  RoadmapSearch(const PreparedMapData& map, const CircleIndex& index, Vec2 a, Vec2 b,
+                const StopCondition& stop, PlanResult& res)
+      : map_(map), index_(index), a_(a), b_(b), stop_(stop), res_(res) {}
+
+  // First the base resolution's flood fill (cheap on coarse grids: an enclosed start or
+  // goal is answered before any search runs), then the lattice search at the base resolution
+  // and its neighbours in parallel: each resolution closes different narrow gaps, so their
+  // shortened corridors can lie in different homotopy classes; the shortest wins (ties: the
+  // lower resolution). Then refinement.
+  std::optional<Roadmap> run(TaskExecutor& executor) {
+    const int base = map_.roadmaps->baseResolution();
+    bool base_proof_done = false;
+    for (int level = base; level <= 2 * base && level <= tuning::kProofFirstCells; level *= 2) {
+      if (separated(*map_.roadmaps->grid(level))) return std::nullopt;
+      base_proof_done = true;
+    }
+    std::vector<Roadmap> attempts;
+    if (base / 2 >= tuning::kMinAlternativeCells) attempts.push_back({base / 2, {}, {}, {}});
+    attempts.push_back({base, {}, {}, {}});
+    if (base * 2 <= tuning::kMaxAlternativeCells) attempts.push_back({base * 2, {}, {}, {}});
+    searchInParallel(attempts, executor);
+    const Roadmap* best = nullptr;
+    for (const Roadmap& at : attempts) {
+      if (at.stop_code == StatusCode::Internal) {
+        return stopped(StatusCode::Internal, "roadmap search threw");
+      }
+      if (at.path &&
+          (best == nullptr || polylineLength(at.corridor) < polylineLength(best->corridor))) {
+        best = &at;
+      }
+    }
+    if (best != nullptr) return *best;
+    for (const Roadmap& at : attempts) {
+      if (at.stop_code != StatusCode::Ok) {
+        return stopped(at.stop_code, "during the roadmap search at " + std::to_string(at.level) +
+                                         " cells per side");
+      }
+    }
+    if (!base_proof_done && separated(*map_.roadmaps->grid(base))) return std::nullopt;
+    return refine(attempts.back().level * 2);
+  }
+
+ private:
+  void searchInParallel(std::vector<Roadmap>& attempts, TaskExecutor& executor) {
+    std::vector<std::function<void()>> jobs;
+    for (Roadmap& at : attempts) {
+      jobs.emplace_back([this, ptr = &at]() noexcept {
+        try {
+          const auto grid = map_.roadmaps->grid(ptr->level);
+          ptr->path = roadmapPath(*grid, index_, a_, b_, stop_, ptr->stop_code);
+          if (ptr->path) ptr->corridor = shortenPath(*ptr->path, index_, stop_);
+        } catch (...) {
+          ptr->path.reset();
+          ptr->stop_code = StatusCode::Internal;
+        }
+      });
+    }
+    executor.runAll(jobs);
+  }
+
+  // No lattice connected A and B: finer and finer grids, each with the flood fill, up to
+  // kMaxRoadmapCells.
+  std::optional<Roadmap> refine(int first_level) {
+    for (int level = first_level;; level *= 2) {
+      if (const StatusCode sc = stop_.check(); sc != StatusCode::Ok) {
+        return stopped(
+            sc, "while refining the roadmap at " + std::to_string(level) + " cells per side");
+      }
+      const auto grid_ptr = map_.roadmaps->grid(level);
+      const FreeSpaceGrid& grid = *grid_ptr;
+      if (level <= tuning::kProofFirstCells && separated(grid)) return std::nullopt;
+      Roadmap refined;
+      refined.level = level;
+      refined.path = roadmapPath(grid, index_, a_, b_, stop_, refined.stop_code);
+      if (refined.stop_code != StatusCode::Ok) {
+        return stopped(refined.stop_code,
+                       "during the roadmap search at " + std::to_string(level) + " cells per side");
+      }
+      if (refined.path) {
+        refined.corridor = shortenPath(*refined.path, index_, stop_);
+        return refined;
+      }
+      if (level > tuning::kProofFirstCells && separated(grid)) return std::nullopt;
+      if (level >= tuning::kMaxRoadmapCells) {
+        res_.status = StatusCode::Failed;
+        res_.message = "robust: undecided at the finest resolution (" + std::to_string(level) +
+                       " cells per side): no roadmap path through the free cells and no "
+                       "separation proof; the free passage, if any, is narrower than the grid "
+                       "resolves";
+        return std::nullopt;
+      }
+    }
+  }
+
+  // The flood fill's proof on `grid`; when it proves A and B apart, res is NoPath.
+  bool separated(const FreeSpaceGrid& grid) {
+    SeparationProof proof = proveSeparated(grid, map_.space, index_, a_, b_);
+    if (!proof.separated) return false;
+    res_.status = StatusCode::NoPath;
+    res_.message = std::move(proof.reason);
+    return true;
+  }
+
+  std::nullopt_t stopped(StatusCode sc, const std::string& where) {
+    res_.status = sc;
+    res_.message = std::string("robust: ") + std::string(statusName(sc)) + " " + where;
+    return std::nullopt;
+  }
+
+  const PreparedMapData& map_;
+  const CircleIndex& index_;
+  const Vec2 a_, b_;
+  const StopCondition& stop_;
+  PlanResult& res_;
+};
+
+// Step 3: HPPM legs between roadmap vertices about one leg length apart, traced in rounds
+// (leg_rounds.hpp). The roadmap's vertices are lattice nodes (cell centres, off the
+// obstacles) and its edges are exactly free, so a failed leg can always be subdivided at an
+// intermediate roadmap vertex and, as a last resort, replaced by its roadmap sub-polyline.
+// Returns the assembled path from rm.front() to rm.back().
+Polyline traceLegsAlong(const PreparedMapData& map, const CircleIndex& index, const Polyline& rm,
+                        const PlanRequest& request, const StopCondition& stop,
+                        TaskExecutor& executor, PlanResult& res) {
+  const ConfigSpace& space = map.space;
+  const double L = std::max(space.bounds.width(), space.bounds.height());
+  struct Piece {
+    std::size_t i, j;  // roadmap vertex indices, i < j
+    int depth;
+  };
+  std::vector<Piece> pieces;
+  {
+    const double area = std::max(space.bounds.width() * space.bounds.height(), 1e-300);
+    const double density = static_cast<double>(space.circles.size()) / area;
+    const double side = density > 0.0 ? std::sqrt(tuning::kLegTargetObstacles / density) : L;
+    const double leg_len =
+        std::clamp(side / (1.0 + 2.0 * tuning::kLegMarginFactor), tuning::kRobustMinLegLength * L,
+                   tuning::kRobustMaxLegLength * L);
+    std::size_t i = 0;
+    double acc = 0.0;
+    for (std::size_t k = 1; k < rm.size(); ++k) {
+      acc += distance(rm[k - 1], rm[k]);
+      if (acc >= leg_len || k + 1 == rm.size()) {
+        pieces.push_back({i, k, 0});
+        i = k;
+        acc = 0.0;
+      }
+    }
+  }
+  const std::uint32_t max_steps =
+      request.options.max_steps != 0 ? request.options.max_steps : tuning::kRobustLegMaxSteps;
+  auto tasks_of = [&](const Piece& pc, std::vector<LegTask>& tasks) {
+    LegTask t;
+    t.a = rm[pc.i];
+    t.b = rm[pc.j];
+    const double margin = tuning::kLegMarginFactor * distance(t.a, t.b) + tuning::kLegMarginAbs * L;
+    t.roi = legRegion(t.a, t.b, margin, space.bounds);
+    t.max_steps = max_steps;
+    tasks.push_back(t);
+  };
+  auto settle = [&](const Piece& pc, const PieceRun& run) {
+    const LegOutcome& o = run.outcomes.front();
+    if (o.usable()) return Settlement<Piece>::done(o.track.points);
+    if (!run.stopped && pc.depth < tuning::kRobustMaxSubdivision && pc.j - pc.i >= 2) {
+      const std::size_t mid = pc.i + (pc.j - pc.i) / 2;
+      return Settlement<Piece>::replace({{pc.i, mid, pc.depth + 1}, {mid, pc.j, pc.depth + 1}});
+    }
+    // Last resort: the roadmap's own sub-polyline (exactly free lattice edges).
+    const std::string why =
+        o.track.reason.empty() ? std::string(statusName(o.track.status)) : o.track.reason;
+    res.failed_tracks.push_back(
+        {o.track.points,
+         o.track.status == StatusCode::Ok ? StatusCode::InvalidPath : o.track.status,
+         "leg " + std::to_string(run.first_task_id) + ": HPPM " +
+             std::string(statusName(o.track.status)) + " (" + why +
+             "); the exactly verified roadmap segment is used instead"});
+    return Settlement<Piece>::done(Polyline(rm.begin() + static_cast<std::ptrdiff_t>(pc.i),
+                                            rm.begin() + static_cast<std::ptrdiff_t>(pc.j) + 1));
+  };
+  // Never nullopt: every piece settles (its HPPM curve or its roadmap segment).
+  return *traceInRounds(std::move(pieces), rm.front(), tasks_of, settle, map, index,
+                        request.options, stop, executor, res);
+}
+
 }  // namespace
 
 PlanResult planRobust(const PreparedMapData& map, const PlanRequest& request,
                       const StopCondition& stop, TaskExecutor& executor) {
   PlanResult res;
   res.strategy = Strategy::Robust;
-  const ConfigSpace& space = map.space;
-  const double L = std::max(space.bounds.width(), space.bounds.height());
   const Vec2 a = request.start, b = request.goal;
   const CircleIndex index = map.strategyIndex();
 
@@ -67,201 +264,13 @@ PlanResult planRobust(const PreparedMapData& map, const PlanRequest& request,
     return res;
   }
 
-  // 2. Roadmap / separation proof. First the base resolution's flood fill (cheap on coarse
-  //    grids: an enclosed start or goal is answered before any search runs), then the
-  //    lattice search at the base resolution and its neighbours in parallel: each resolution
-  //    closes different narrow gaps, so their shortened corridors can lie in different
-  //    homotopy classes; the shortest wins (ties: the lower resolution). Then refinement.
-  auto stopResult = [&](StatusCode sc, const std::string& where) {
-    res.status = sc;
-    res.message = std::string("robust: ") + std::string(statusName(sc)) + " " + where;
-    return res;
-  };
-  auto proved = [&](SeparationProof& proof) {
-    res.status = StatusCode::NoPath;
-    res.message = std::move(proof.reason);
-    return res;
-  };
-  const int base = map.roadmaps->baseResolution();
-  bool base_proof_done = false;
-  for (int level = base; level <= 2 * base && level <= tuning::kProofFirstCells; level *= 2) {
-    const auto grid = map.roadmaps->grid(level);
-    if (SeparationProof proof = proveSeparated(*grid, space, index, a, b); proof.separated) {
-      return proved(proof);
-    }
-    base_proof_done = true;
-  }
-  struct Attempt {
-    int level = 0;
-    std::optional<Polyline> roadmap;
-    Polyline corridor;
-    StatusCode stop_code = StatusCode::Ok;
-  };
-  std::vector<Attempt> attempts;
-  if (base / 2 >= tuning::kMinAlternativeCells) attempts.push_back({base / 2, {}, {}, {}});
-  attempts.push_back({base, {}, {}, {}});
-  if (base * 2 <= tuning::kMaxAlternativeCells) attempts.push_back({base * 2, {}, {}, {}});
-  {
-    std::vector<std::function<void()>> jobs;
-    for (Attempt& at : attempts) {
-      jobs.emplace_back([&, ptr = &at]() noexcept {
-        try {
-          const auto grid = map.roadmaps->grid(ptr->level);
-          ptr->roadmap = roadmapPath(*grid, index, a, b, stop, ptr->stop_code);
-          if (ptr->roadmap) ptr->corridor = shortenPath(*ptr->roadmap, index, stop);
-        } catch (...) {
-          ptr->roadmap.reset();
-          ptr->stop_code = StatusCode::Internal;
-        }
-      });
-    }
-    executor.runAll(jobs);
-  }
-  const Attempt* best = nullptr;
-  for (const Attempt& at : attempts) {
-    if (at.stop_code == StatusCode::Internal) {
-      return stopResult(StatusCode::Internal, "roadmap search threw");
-    }
-    if (at.roadmap &&
-        (best == nullptr || polylineLength(at.corridor) < polylineLength(best->corridor))) {
-      best = &at;
-    }
-  }
-  Attempt refined;
-  if (best == nullptr) {
-    for (const Attempt& at : attempts) {
-      if (at.stop_code != StatusCode::Ok) {
-        return stopResult(at.stop_code, "during the roadmap search at " + std::to_string(at.level) +
-                                            " cells per side");
-      }
-    }
-    if (!base_proof_done) {
-      const auto grid = map.roadmaps->grid(base);
-      if (SeparationProof proof = proveSeparated(*grid, space, index, a, b); proof.separated) {
-        return proved(proof);
-      }
-    }
-    for (int level = attempts.back().level * 2;; level *= 2) {
-      if (const StatusCode sc = stop.check(); sc != StatusCode::Ok) {
-        return stopResult(
-            sc, "while refining the roadmap at " + std::to_string(level) + " cells per side");
-      }
-      const auto grid_ptr = map.roadmaps->grid(level);
-      const FreeSpaceGrid& grid = *grid_ptr;
-      if (level <= tuning::kProofFirstCells) {
-        if (SeparationProof proof = proveSeparated(grid, space, index, a, b); proof.separated) {
-          return proved(proof);
-        }
-      }
-      refined.level = level;
-      refined.roadmap = roadmapPath(grid, index, a, b, stop, refined.stop_code);
-      if (refined.stop_code != StatusCode::Ok) {
-        return stopResult(refined.stop_code, "during the roadmap search at " +
-                                                 std::to_string(level) + " cells per side");
-      }
-      if (refined.roadmap) {
-        refined.corridor = shortenPath(*refined.roadmap, index, stop);
-        best = &refined;
-        break;
-      }
-      if (level > tuning::kProofFirstCells) {
-        if (SeparationProof proof = proveSeparated(grid, space, index, a, b); proof.separated) {
-          return proved(proof);
-        }
-      }
-      if (level >= tuning::kMaxRoadmapCells) {
-        res.status = StatusCode::Failed;
-        res.message = "robust: undecided at the finest resolution (" + std::to_string(level) +
-                      " cells per side): no roadmap path through the free cells and no "
-                      "separation proof; the free passage, if any, is narrower than the grid "
-                      "resolves";
-        return res;
-      }
-    }
-  }
+  // 2. Roadmap / separation proof.
+  const std::optional<Roadmap> roadmap = RoadmapSearch(map, index, a, b, stop, res).run(executor);
+  if (!roadmap) return res;
 
-  // 3. HPPM legs between auxiliary points taken from the roadmap. The roadmap's vertices
-  //    are lattice nodes (cell centres, off the obstacles) and its edges are exactly free,
-  //    so a failed leg can always be subdivided at an intermediate roadmap vertex and, as a
-  //    last resort, replaced by its roadmap sub-polyline.
-  const Polyline& rm = *best->roadmap;
-  const Polyline& corridor = best->corridor;
-  struct Piece {
-    std::size_t i, j;  // roadmap vertex indices, i < j
-    int depth;
-  };
-  std::vector<Piece> pending;
-  {
-    const double area = std::max(space.bounds.width() * space.bounds.height(), 1e-300);
-    const double density = static_cast<double>(space.circles.size()) / area;
-    const double side = density > 0.0 ? std::sqrt(tuning::kLegTargetObstacles / density) : L;
-    const double leg_len =
-        std::clamp(side / (1.0 + 2.0 * tuning::kLegMarginFactor), tuning::kRobustMinLegLength * L,
-                   tuning::kRobustMaxLegLength * L);
-    std::size_t i = 0;
-    double acc = 0.0;
-    for (std::size_t k = 1; k < rm.size(); ++k) {
-      acc += distance(rm[k - 1], rm[k]);
-      if (acc >= leg_len || k + 1 == rm.size()) {
-        pending.push_back({i, k, 0});
-        i = k;
-        acc = 0.0;
-      }
-    }
-  }
-  std::vector<std::pair<std::size_t, Polyline>> pieces;  // (first roadmap index, curve)
-  std::uint32_t task_id = 0;
-  for (int round = 0; !pending.empty(); ++round) {
-    std::vector<LegTask> tasks;
-    for (const Piece& pc : pending) {
-      LegTask t;
-      t.a = rm[pc.i];
-      t.b = rm[pc.j];
-      const double margin =
-          tuning::kLegMarginFactor * distance(t.a, t.b) + tuning::kLegMarginAbs * L;
-      t.roi = legRegion(t.a, t.b, margin, space.bounds);
-      t.max_steps =
-          request.options.max_steps != 0 ? request.options.max_steps : tuning::kRobustLegMaxSteps;
-      tasks.push_back(t);
-    }
-    const std::vector<LegOutcome> legs =
-        runLegs(map, index, tasks, request.options, stop, executor);
-    std::vector<Piece> next;
-    const bool stopped = stop.check() != StatusCode::Ok;
-    for (std::size_t k = 0; k < legs.size(); ++k) {
-      const LegOutcome& o = legs[k];
-      const Piece& pc = pending[k];
-      res.steps += o.track.steps;
-      res.submaps.push_back(legStats(task_id++, tasks[k], o));
-      if (o.usable()) {
-        pieces.emplace_back(pc.i, o.track.points);
-        continue;
-      }
-      if (!stopped && pc.depth < tuning::kRobustMaxSubdivision && pc.j - pc.i >= 2) {
-        const std::size_t mid = pc.i + (pc.j - pc.i) / 2;
-        next.push_back({pc.i, mid, pc.depth + 1});
-        next.push_back({mid, pc.j, pc.depth + 1});
-        continue;
-      }
-      pieces.emplace_back(pc.i, Polyline(rm.begin() + static_cast<std::ptrdiff_t>(pc.i),
-                                         rm.begin() + static_cast<std::ptrdiff_t>(pc.j) + 1));
-      const std::string why =
-          o.track.reason.empty() ? std::string(statusName(o.track.status)) : o.track.reason;
-      res.failed_tracks.push_back(
-          {o.track.points,
-           o.track.status == StatusCode::Ok ? StatusCode::InvalidPath : o.track.status,
-           "leg " + std::to_string(task_id - 1) + ": HPPM " +
-               std::string(statusName(o.track.status)) + " (" + why +
-               "); the exactly verified roadmap segment is used instead"});
-    }
-    pending.swap(next);
-  }
-  std::sort(pieces.begin(), pieces.end(),
-            [](const auto& x, const auto& y) { return x.first < y.first; });
-  Polyline assembled{a};
-  for (const auto& [first, curve] : pieces) {
-    assembled.insert(assembled.end(), curve.begin() + 1, curve.end());
-  }
+  // 3. HPPM legs between auxiliary points taken from the roadmap.
+  const Polyline assembled =
+      traceLegsAlong(map, index, *roadmap->path, request, stop, executor, res);
 
   // 4. The path is the HPPM assembly, shortened (shortcut + vertex relaxation, every change
   //    checked exactly). The corridor never replaces it for being shorter: it is used only
@@ -277,7 +286,7 @@ PlanResult planRobust(const PreparedMapData& map, const PlanRequest& request,
       res.failed_tracks.push_back({final_path, StatusCode::InvalidPath,
                                    "HPPM assembly failed the exact segment check; the "
                                    "shortened roadmap corridor is used instead"});
-      final_path = corridor;
+      final_path = roadmap->corridor;
     }
   }
   final_path.front() = a;
