@@ -14,7 +14,11 @@ add_library(hppm_server_core STATIC
   src/planner_backend.cpp
   src/rate_limiter.cpp
   src/request_id.cpp
-  src/server.cpp)
+  src/server.cpp
+  src/ros2/goal_tolerance.cpp
+  src/ros2/request_check.cpp
+  src/ros2/ros2_config.cpp
+  src/ros2/ros_path.cpp)
 add_library(hppm::server ALIAS hppm_server_core)
 set_target_properties(hppm_server_core PROPERTIES EXPORT_NAME server OUTPUT_NAME hppm_server_core)
 target_include_directories(hppm_server_core
@@ -23,7 +27,7 @@ target_include_directories(hppm_server_core
 target_compile_definitions(hppm_server_core PRIVATE HPPM_VERSION="${PROJECT_VERSION}")
 target_link_libraries(hppm_server_core
   PUBLIC hppm::common Threads::Threads
-  PRIVATE hppm::dds spdlog::spdlog nlohmann_json::nlohmann_json hppm_warnings)
+  PRIVATE hppm::dds hppm::ros2 spdlog::spdlog nlohmann_json::nlohmann_json hppm_warnings)
 
 add_executable(hppmd src/main.cpp)
 target_link_libraries(hppmd PRIVATE hppm::server hppm_warnings)

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "hppm/common/limits.hpp"
+#include "ros2/ros2_config_json.hpp"
 
 namespace hppm::server {
 namespace {
@@ -166,7 +167,7 @@ common::Status validateConfig(const ServerConfig& c) {
       return invalid("dds_profile: not a readable file (got \"" + c.dds_profile + "\")");
     }
   }
-  return Status::ok();
+  return validateRos2Config(c.ros2, c.limits.max_string_length);
 }
 
 common::Result<ServerConfig> parseConfig(const std::string& json_text,
@@ -213,6 +214,8 @@ common::Result<ServerConfig> parseConfig(const std::string& json_text,
         c.max_clients_tracked = readUint(v, key, 1, 1000000);
       } else if (key == "fault_injection") {
         c.fault_injection = readBool(v, key);
+      } else if (key == "ros2") {
+        if (Status st = parseRos2Config(v, c.ros2); !st) throw ConfigError{st.message()};
       } else if (!key.empty() && key[0] == '_') {
         // "_comment" and friends: documentation inside the file, ignored.
       } else {
@@ -312,6 +315,8 @@ common::Result<CommandLine> parseCommandLine(const std::vector<std::string>& arg
       cli.server_id = v.value();
     } else if (a == "--fault-injection") {
       cli.fault_injection = true;
+    } else if (a == "--ros2") {
+      cli.ros2 = true;
     } else {
       return invalid(a + ": unknown argument (see --help)");
     }
@@ -330,6 +335,7 @@ common::Status applyCommandLine(const CommandLine& cli, ServerConfig& c) {
   if (cli.has_log_level) c.log_level = cli.log_level;
   if (!cli.server_id.empty()) c.server_id = cli.server_id;
   if (cli.fault_injection) c.fault_injection = true;
+  if (cli.ros2) c.ros2.enabled = true;
   auto st = validateConfig(c);
   if (!st && cli.has_maps && st.message().rfind("map_dir:", 0) == 0) {
     return invalid("--maps: not a readable directory (got \"" + c.map_dir + "\")");
@@ -343,7 +349,7 @@ common::Status applyCommandLine(const CommandLine& cli, ServerConfig& c) {
 std::string usageText() {
   return "usage: hppmd [--config FILE] [--domain N] [--maps DIR] [--workers N]\n"
          "             [--queue-capacity N] [--log-level L] [--server-id ID]\n"
-         "             [--fault-injection] [--help] [--version]\n"
+         "             [--fault-injection] [--ros2] [--help] [--version]\n"
          "\n"
          "The HPPM path-planning daemon. Serves plan requests over DDS (Cyclone DDS; honours\n"
          "CYCLONEDDS_URI unless the config names dds_profile). Flags override the config file.\n"
@@ -355,6 +361,8 @@ std::string usageText() {
          "  --log-level L      trace|debug|info|warn|error|critical|off\n"
          "  --server-id ID     key of the published ServerStatus\n"
          "  --fault-injection  map ids \"fault-<code>\" return that status (testing only)\n"
+         "  --ros2             enable the ROS 2 face (config section \"ros2\": map topic,\n"
+         "                     nav_msgs/srv/GetPlan service, nav_msgs/Path topic)\n"
          "Exit status: 0 after a clean SIGINT/SIGTERM shutdown, 2 bad config or arguments,\n"
          "1 start-up failure (DDS).\n";
 }

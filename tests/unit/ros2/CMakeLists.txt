@@ -6,3 +6,10 @@ target_link_libraries(test_ros2_wire PRIVATE hppm::ros2 hppm::ros2_idl GTest::gt
 gtest_discover_tests(test_ros2_wire
   PROPERTIES LABELS unit ENVIRONMENT "CYCLONEDDS_URI=file://${HPPM_LOOPBACK_PROFILE}"
   DISCOVERY_TIMEOUT 60)
+
+# The DDS-free parts of the ROS 2 face in hppmd (server/src/ros2).
+hppm_add_test(NAME test_ros2_face_logic LABEL unit
+  SOURCES test_ros2_face_logic.cpp
+  LIBS hppm::server hppm::ros2 hppm::common)
+target_include_directories(test_ros2_face_logic PRIVATE ${PROJECT_SOURCE_DIR}/server/src)
+target_compile_definitions(test_ros2_face_logic PRIVATE HPPM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

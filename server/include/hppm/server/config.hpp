@@ -12,6 +12,7 @@
 
 #include "hppm/common/planner_options.hpp"
 #include "hppm/common/status.hpp"
+#include "hppm/server/ros2_config.hpp"
 
 namespace hppm::server {
 
@@ -44,6 +45,7 @@ struct ServerConfig {
   std::uint32_t dedupe_window = 1024;      ///< remembered (client id, seq) pairs per client
   std::uint32_t max_clients_tracked = 1024;  ///< clients whose dedupe windows are kept (LRU)
   bool fault_injection = false;  ///< serve "fault-<code>" map ids from the fault backend
+  Ros2Config ros2;               ///< the ROS 2 face ("ros2" section; off by default)
 };
 
 /// Parses and validates a configuration document. Missing keys keep their defaults.
@@ -78,11 +80,12 @@ struct CommandLine {
   bool has_log_level = false;
   std::string log_level;
   bool fault_injection = false;
+  bool ros2 = false;  ///< --ros2: enable the ROS 2 face
   std::string server_id;
 };
 
 /// Parses `hppmd [--config FILE] [--domain N] [--maps DIR] [--workers N] [--queue-capacity N]
-/// [--log-level L] [--server-id ID] [--fault-injection] [--help] [--version]`.
+/// [--log-level L] [--server-id ID] [--fault-injection] [--ros2] [--help] [--version]`.
 /// @return InvalidRequest naming the flag on an unknown flag or bad value.
 common::Result<CommandLine> parseCommandLine(const std::vector<std::string>& args);
 
