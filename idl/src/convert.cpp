@@ -383,6 +383,7 @@ Status toWire(const ServerStatusMsg& msg, WireHolder<hppm_idl_ServerStatus>& out
   w.latency_p90_ms = msg.latency_p90_ms;
   w.latency_p99_ms = msg.latency_p99_ms;
   w.shutting_down = msg.shutting_down;
+  putText(w.last_failure, msg.last_failure);
   return {};
 }
 
@@ -406,6 +407,7 @@ Status fromWire(const hppm_idl_ServerStatus& in, const Limits& /*limits*/, Serve
   out.latency_p90_ms = in.latency_p90_ms;
   out.latency_p99_ms = in.latency_p99_ms;
   out.shutting_down = in.shutting_down;
+  if (Status s = getString(in.last_failure, "last_failure", out.last_failure); !s) return s;
   return {};
 }
 

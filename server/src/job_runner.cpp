@@ -78,7 +78,16 @@ common::PlanResult runJob(PlannerBackend& backend, const PlanJob& job,
   const common::Strategy strategy = job.request.options.strategy;
   try {
     if (failure.empty()) {
-      if (Status st = checkOutput(result, job.request, max_path_points); !st) {
+      Status st = checkOutput(result, job.request, max_path_points);
+      // A map converted from an occupancy grid: the path must also keep the robot radius
+      // from every blocked cell, checked exactly on the grid (an independent judge of the
+      // circle cover).
+      if (st && job.grid && job.map && result.status == StatusCode::Ok) {
+        if (Status g = job.grid->checkPath(result.path, job.map->map().robot_radius); !g) {
+          st = {StatusCode::InvalidPath, "grid check: " + g.message()};
+        }
+      }
+      if (!st) {
         failure = "output check failed: " + st.message();
         result = common::failedResult(st, strategy);
       }

@@ -16,7 +16,8 @@ MapRegistry::MapRegistry(std::size_t versions_kept, std::size_t max_maps, std::u
       max_maps_(std::max<std::size_t>(1, max_maps)),
       max_circles_(max_circles) {}
 
-common::Result<MapVersion> MapRegistry::add(common::Map map, std::uint32_t version) {
+common::Result<MapVersion> MapRegistry::add(common::Map map, std::uint32_t version,
+                                            std::shared_ptr<const common::GridChecker> grid) {
   // The map's name is its id: the one map-id rule, for uploads, preloaded files and ROS maps.
   if (Status s = common::validateMapId(map.name, "name", StatusCode::InvalidMap); !s) return s;
   if (map.circles.size() > max_circles_) {
@@ -50,9 +51,9 @@ common::Result<MapVersion> MapRegistry::add(common::Map map, std::uint32_t versi
                                                       std::to_string(newest) + " (got " +
                                                       std::to_string(version) + "; 0 = next)"};
   }
-  versions.emplace(version, prepared.value());
+  versions.emplace(version, Held{prepared.value(), grid});
   while (versions.size() > versions_kept_) versions.erase(versions.begin());
-  return MapVersion{id, version, prepared.value()};
+  return MapVersion{id, version, prepared.value(), std::move(grid)};
 }
 
 common::Result<MapVersion> MapRegistry::find(const std::string& id, std::uint32_t version) const {
@@ -64,7 +65,7 @@ common::Result<MapVersion> MapRegistry::find(const std::string& id, std::uint32_
   const auto& versions = it->second;
   if (version == 0) {
     const auto& newest = *versions.rbegin();
-    return MapVersion{id, newest.first, newest.second};
+    return MapVersion{id, newest.first, newest.second.map, newest.second.grid};
   }
   auto v = versions.find(version);
   if (v == versions.end()) {
@@ -77,7 +78,7 @@ common::Result<MapVersion> MapRegistry::find(const std::string& id, std::uint32_
         StatusCode::MapVersionMismatch,
         "map \"" + id + "\" version " + std::to_string(version) + " not held (held: " + held + ")"};
   }
-  return MapVersion{id, v->first, v->second};
+  return MapVersion{id, v->first, v->second.map, v->second.grid};
 }
 
 std::vector<MapVersion> MapRegistry::list() const {
@@ -86,7 +87,8 @@ std::vector<MapVersion> MapRegistry::list() const {
   out.reserve(maps_.size());
   for (const auto& [id, versions] : maps_) {
     if (versions.empty()) continue;
-    out.push_back({id, versions.rbegin()->first, versions.rbegin()->second});
+    const auto& newest = *versions.rbegin();
+    out.push_back({id, newest.first, newest.second.map, newest.second.grid});
   }
   return out;
 }

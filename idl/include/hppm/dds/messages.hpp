@@ -105,6 +105,9 @@ struct ServerStatusMsg {
   double latency_p90_ms = 0.0;
   double latency_p99_ms = 0.0;
   bool shutting_down = false;
+  /// The latest failure without an hppm reply to report it (a ROS 2 request answered with an
+  /// empty path, a refused ROS 2 map); empty when none. Cut to 1024 bytes.
+  std::string last_failure;
 };
 
 }  // namespace hppm::dds

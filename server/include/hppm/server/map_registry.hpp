@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "hppm/common/grid_check.hpp"
 #include "hppm/common/map.hpp"
 #include "hppm/common/planner.hpp"
 #include "hppm/common/status.hpp"
@@ -23,6 +24,9 @@ struct MapVersion {
   std::string id;
   std::uint32_t version = 0;
   std::shared_ptr<const common::PreparedMap> map;
+  /// The occupancy grid the map was converted from, when it was (a ROS 2 map): every path
+  /// planned on this version is also checked exactly on it (runJob). Null otherwise.
+  std::shared_ptr<const common::GridChecker> grid;
 };
 
 /// Thread-safe, versioned map store.
@@ -38,8 +42,9 @@ class MapRegistry {
   /// @return the stored version, or InvalidMap (validation, or a name that is not a valid
   /// map id: common::validateMapId), RequestTooLarge (name over 128 bytes, circles over the
   /// limit, or a new id beyond max_maps), MapVersionMismatch (version not
-  /// newer than the held ones).
-  common::Result<MapVersion> add(common::Map map, std::uint32_t version = 0);
+  /// newer than the held ones). `grid` (may be null) is kept with the version (MapVersion).
+  common::Result<MapVersion> add(common::Map map, std::uint32_t version = 0,
+                                 std::shared_ptr<const common::GridChecker> grid = nullptr);
 
   /// Looks a map up. `version` 0 = the newest held.
   /// @return UnknownMap when the id is not held, MapVersionMismatch when the id is held but
@@ -59,8 +64,12 @@ class MapRegistry {
   const std::size_t max_maps_;
   const std::uint32_t max_circles_;
   mutable std::mutex mutex_;
+  struct Held {
+    std::shared_ptr<const common::PreparedMap> map;
+    std::shared_ptr<const common::GridChecker> grid;
+  };
   // id -> version -> map (std::map keeps versions ordered: rbegin() is the newest).
-  std::map<std::string, std::map<std::uint32_t, std::shared_ptr<const common::PreparedMap>>> maps_;
+  std::map<std::string, std::map<std::uint32_t, Held>> maps_;
 };
 
 /// Result of preloading one file.

@@ -5,9 +5,11 @@
 
 #include <chrono>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 
+#include "hppm/common/grid_check.hpp"
 #include "hppm/common/planner.hpp"
 #include "hppm/server/request_id.hpp"
 
@@ -21,11 +23,17 @@ struct PlanJob {
   std::uint32_t map_version = 0;  ///< the version planned on (0 for fault-injected jobs)
   /// The prepared map; null only for jobs a backend serves without a map (fault injection).
   std::shared_ptr<const common::PreparedMap> map;
+  /// The grid the map was converted from (MapVersion::grid), or null: runJob checks every
+  /// Ok path on it too.
+  std::shared_ptr<const common::GridChecker> grid;
   common::PlanRequest request;   ///< options completed: deadline_ms > 0, capped
   Clock::time_point received{};  ///< when the sample was taken (latency, deadline base)
   /// received + request.options.deadline_ms: the job's one deadline, fixed at admission;
   /// the worker's StopCondition carries it to plan().
   Clock::time_point deadline{};
+  /// Where the checked result goes (on a worker thread, exactly once) instead of an hppm
+  /// plan reply: set for requests of the ROS 2 face; empty for hppm requests.
+  std::function<void(const PlanJob&, common::PlanResult&&)> reply_to;
 };
 
 }  // namespace hppm::server
