@@ -16,6 +16,8 @@ add_library(hppm_server_core STATIC
   src/request_id.cpp
   src/server.cpp
   src/ros2/goal_tolerance.cpp
+  src/ros2/map_intake.cpp
+  src/ros2/ros2_face.cpp
   src/ros2/request_check.cpp
   src/ros2/ros2_config.cpp
   src/ros2/ros_path.cpp)

@@ -29,6 +29,7 @@ common::Result<PlanJob> admit(ReceivedRequest in, const ServerConfig& config,
     if (!found) return found.status();
     MapVersion held = std::move(found).value();
     job.map = std::move(held.map);
+    job.grid = std::move(held.grid);  // a map converted from a grid: runJob checks on it too
     job.map_version = held.version;
   }
   job.map_id = std::move(in.map_id);

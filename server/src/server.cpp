@@ -20,6 +20,7 @@
 #include "hppm/server/map_registry.hpp"
 #include "hppm/server/planner_backend.hpp"
 #include "hppm/server/rate_limiter.hpp"
+#include "ros2/ros2_face.hpp"
 
 #ifndef HPPM_VERSION
 #define HPPM_VERSION "0.0.0"
@@ -73,6 +74,8 @@ dds::Limits wireLimits(const RequestLimits& l) {
 }  // namespace
 
 struct Server::Impl {
+  struct Ros2Bridge;  // the ROS 2 face's view of the server (defined below)
+
   ServerConfig config;
   std::shared_ptr<spdlog::logger> log;
   RateLimitedLog errors;
@@ -96,6 +99,12 @@ struct Server::Impl {
   DedupeWindow plan_dedupe;
   DedupeWindow upload_dedupe;
   LatencyStats latency;
+  // The ROS 2 face (null unless ros2.enabled). Destroyed after the scheduler: a job still
+  // finishing hands its result to the face.
+  std::unique_ptr<ros2face::Ros2Host> ros2_host;
+  std::unique_ptr<ros2face::Ros2Face> ros2;
+  std::mutex last_failure_mutex;
+  std::string last_failure;  // ServerStatus::last_failure
   std::unique_ptr<PlannerBackend> backend;
   std::unique_ptr<common::WorkerPool> pool;
   std::unique_ptr<JobScheduler> scheduler;
@@ -170,7 +179,17 @@ struct Server::Impl {
       log->info("req {} map '{}' v{}: {} ({}), {:.2f} ms total", job.id.toString(), job.map_id,
                 job.map_version, common::statusName(result.status), result.message, total_ms);
     }
+    if (job.reply_to) {
+      job.reply_to(job, std::move(result));
+      return;
+    }
+    if (ros2) ros2->onHppmPlan(job, result);
     sendReply(job.id, job.map_id, job.map_version, std::move(result), total_ms);
+  }
+
+  void recordFailure(const std::string& text) {
+    std::lock_guard<std::mutex> lock(last_failure_mutex);
+    last_failure = text;
   }
 
   // --- intake ----------------------------------------------------------------------------
@@ -200,30 +219,32 @@ struct Server::Impl {
   }
 
   void intakeOne(ReceivedRequest req) {
-    if (shutting_down.load()) {
-      reject(req, {StatusCode::ShuttingDown, "server is shutting down"});
-      return;
-    }
+    if (Status st = enqueue(req, nullptr); !st) reject(req, st);
+  }
+
+  /// Admission and queueing of one request, shared by the hppm intake and the ROS 2 face.
+  /// @return Ok (queued: `reply_to`, or the hppm reply when it is empty, gets the result)
+  /// or the refusal.
+  Status enqueue(const ReceivedRequest& req,
+                 std::function<void(const PlanJob&, PlanResult&&)> reply_to) {
+    if (shutting_down.load()) return {StatusCode::ShuttingDown, "server is shutting down"};
     common::Result<PlanJob> admitted = admit(req, config, registry, *backend);
-    if (!admitted) {
-      reject(req, admitted.status());
-      return;
-    }
+    if (!admitted) return admitted.status();
     PlanJob& job = admitted.value();
+    job.reply_to = std::move(reply_to);
     log->debug("req {} map '{}' v{}: accepted, deadline {:.0f} ms, queue {}/{}", job.id.toString(),
                job.map_id, job.map_version, job.request.options.deadline_ms, scheduler->queued(),
                scheduler->capacity());
     switch (scheduler->submit(std::move(job))) {
       case JobScheduler::Admission::Accepted:
-        break;
+        return Status::ok();
       case JobScheduler::Admission::Busy:
-        reject(req, {StatusCode::Busy,
-                     "request queue full (" + std::to_string(scheduler->capacity()) + " waiting)"});
-        break;
+        return {StatusCode::Busy,
+                "request queue full (" + std::to_string(scheduler->capacity()) + " waiting)"};
       case JobScheduler::Admission::ShuttingDown:
-        reject(req, {StatusCode::ShuttingDown, "server is shutting down"});
         break;
     }
+    return {StatusCode::ShuttingDown, "server is shutting down"};
   }
 
   void takeUploads() {
@@ -293,10 +314,47 @@ struct Server::Impl {
     s.latency_p90_ms = p.p90_ms;
     s.latency_p99_ms = p.p99_ms;
     s.shutting_down = shutting_down.load();
+    {
+      std::lock_guard<std::mutex> lock(last_failure_mutex);
+      s.last_failure = last_failure;
+    }
     if (auto st = status.write(s); !st) {
       errors.error("server status write failed: " + st.toString());
     }
   }
+};
+
+// What the ROS 2 face may do in the server: store maps, plan through admission and the
+// queue, report failures. Everything else stays the server's.
+struct Server::Impl::Ros2Bridge final : public ros2face::Ros2Host {
+  explicit Ros2Bridge(Impl& s) : s_(s) {}
+
+  common::Result<MapVersion> storeMap(common::Map map,
+                                      std::shared_ptr<const common::GridChecker> grid) override {
+    auto added = s_.registry.add(std::move(map), 0, std::move(grid));
+    if (added) s_.publishEntry(added.value());
+    return added;
+  }
+  common::Result<MapVersion> findMap(const std::string& id, std::uint32_t version) override {
+    return s_.registry.find(id, version);
+  }
+  Status submit(const RequestId& id, const std::string& map_id, std::uint32_t map_version,
+                const common::PlanRequest& request, Done done) override {
+    const ReceivedRequest req{id, map_id, map_version, request, Clock::now()};
+    const Status st = s_.enqueue(req, std::move(done));
+    if (!st) {
+      ++s_.rejected;
+      if (st.code() == StatusCode::Busy) ++s_.busy;
+    }
+    return st;
+  }
+  void recordRejected(const std::string& text) override {
+    ++s_.rejected;
+    s_.recordFailure(text);
+  }
+  void recordFailure(const std::string& text) override { s_.recordFailure(text); }
+
+  Impl& s_;
 };
 
 Server::Server(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
@@ -353,6 +411,13 @@ common::Result<std::unique_ptr<Server>> Server::create(const ServerConfig& confi
       [&s](const PlanJob& job, PlanResult&& result) { s.jobDone(job, std::move(result)); },
       &s.errors);
 
+  if (config.ros2.enabled) {
+    s.ros2_host = std::make_unique<Impl::Ros2Bridge>(s);
+    auto face = ros2face::Ros2Face::create(config, s.participant, *s.ros2_host, s.log);
+    if (!face) return face.status();
+    s.ros2 = std::move(face).value();
+  }
+
   if (!config.map_dir.empty()) {
     for (const auto& o : preloadMaps(s.registry, config.map_dir)) {
       if (o.status) {
@@ -374,6 +439,7 @@ common::Status Server::run() {
   s.log->info("hppmd ready: server id '{}', domain {}, {} maps, {} workers, queue capacity {}",
               s.server_id, s.config.domain_id, s.registry.size(), s.config.workers,
               s.config.queue_capacity);
+  if (s.ros2) s.ros2->start();
   // Readiness marker on stdout for supervisors and the system-test fixture.
   std::printf("hppmd ready\n");
   std::fflush(stdout);
@@ -389,6 +455,7 @@ common::Status Server::run() {
       stopping = true;
       s.shutting_down = true;
       s.scheduler->stopAccepting();
+      if (s.ros2) s.ros2->stopAccepting();
       grace_end = now + std::chrono::milliseconds(s.config.shutdown_grace_ms);
       s.log->info("shutdown requested: {} accepted requests outstanding, grace {} ms",
                   s.scheduler->outstanding(), s.config.shutdown_grace_ms);
@@ -418,8 +485,10 @@ common::Status Server::run() {
       s.errors.error(std::string("intake: ") + e.what());
     }
   }
-  // Answer what arrived meanwhile (shutting_down), then the final status.
+  // Answer what arrived meanwhile (shutting_down), then the final status. Every accepted
+  // job has completed: the ROS 2 face delivers its last replies and stops.
   s.takeRequests();
+  if (s.ros2) s.ros2->stop();
   s.publishStatus();
   s.log->info("shutdown complete: served {}, failed {}, rejected {}, dropped {}", s.served.load(),
               s.failed.load(), s.rejected.load(), s.dropped.load());

@@ -40,3 +40,9 @@ hppm_add_system_test(NAME test_system_hardening
   LIBS hppm::client hppm::dds hppm::common)
 target_compile_definitions(test_system_hardening PRIVATE HPPM_CLI_PATH="$<TARGET_FILE:hppm_cli>")
 add_dependencies(test_system_hardening hppm_cli)
+
+# The ROS 2 face: hppmd --ros2 against a stand-in ROS 2 node in plain Cyclone C
+# (ros2_node.hpp). Domain ids 210-219.
+hppm_add_system_test(NAME test_ros2_system
+  SOURCES test_ros2_system.cpp
+  LIBS hppm::ros2_idl hppm::dds hppm::common)

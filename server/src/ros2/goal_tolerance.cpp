@@ -55,23 +55,22 @@ void circleCircle(const Circle& a, const Circle& b, std::vector<Vec2>& out) {
   out.push_back({m.x + h * u.y, m.y - h * u.x});
 }
 
-// Moves p off every circle it lies in or on. One circle: radially. Several (a vertex where
-// rims cross): along the sum of their outward normals, far enough to clear each one, which
-// is the free wedge's direction; pushing radially off one circle at a time could step back
-// into the other when the circles overlap much.
-Vec2 nudgeOff(Vec2 p, const std::vector<Circle>& circles) {
+// Moves p off the circles whose rim it lies on or inside of, to 1e-9 of their radius
+// outside. One circle: radially. Several (a vertex where rims cross): along the sum of their
+// outward normals, far enough to clear each one, which is the free wedge's direction;
+// pushing radially off one circle at a time could step back into the other when the
+// circles overlap much. `always`: also a point a hair outside a rim (rounding) is moved;
+// otherwise only points not strictly outside (isFree's test), so a candidate already moved
+// off its circle along a bounds edge stays on that edge.
+Vec2 nudgeOff(Vec2 p, const std::vector<Circle>& circles, bool always) {
   for (int round = 0; round < 8; ++round) {
-    // Move only when p is not strictly outside some circle (isFree's test): a candidate
-    // already moved off its circle along a bounds edge stays on that edge. The direction
-    // counts every circle p is within the nudge distance of, so a vertex is left along the
-    // wedge between both rims rather than pushed back and forth between them.
     bool blocked = false;
     Vec2 dir{0.0, 0.0};
     for (const Circle& c : circles) {
       const Vec2 d{p.x - c.x, p.y - c.y};
       const double n = common::norm(d);
       if (n >= c.r * (1.0 + kNudgeRelative) + kNudgeAbsolute || n == 0.0) continue;
-      blocked = blocked || !(common::dot(d, d) > c.r * c.r);
+      blocked = blocked || always || !(common::dot(d, d) > c.r * c.r);
       dir = dir + (1.0 / n) * d;
     }
     const double len = common::norm(dir);
@@ -94,39 +93,59 @@ Vec2 nudgeOff(Vec2 p, const std::vector<Circle>& circles) {
 
 }  // namespace
 
-std::optional<Vec2> nearestFreeWithin(const common::PreparedMap& map, Vec2 goal, double tolerance) {
+std::optional<Vec2> nearestFreeWithin(const common::PreparedMap& map, Vec2 goal, double tolerance,
+                                      double clearance) {
   if (!std::isfinite(goal.x) || !std::isfinite(goal.y)) return std::nullopt;
   if (map.isFree(goal)) return goal;
   if (!std::isfinite(tolerance) || !(tolerance > 0.0)) return std::nullopt;
+  if (!std::isfinite(clearance) || clearance < 0.0) return std::nullopt;
 
   const common::ConfigSpace& space = map.space();
   const Bounds window{{goal.x - tolerance, goal.y - tolerance},
                       {goal.x + tolerance, goal.y + tolerance}};
-  const Bounds r{
-      {std::max(window.min.x, space.bounds.min.x), std::max(window.min.y, space.bounds.min.y)},
-      {std::min(window.max.x, space.bounds.max.x), std::min(window.max.y, space.bounds.max.y)}};
+  const Bounds r{{std::max(window.min.x, space.bounds.min.x + clearance),
+                  std::max(window.min.y, space.bounds.min.y + clearance)},
+                 {std::min(window.max.x, space.bounds.max.x - clearance),
+                  std::min(window.max.y, space.bounds.max.y - clearance)}};
   if (r.min.x > r.max.x || r.min.y > r.max.y) return std::nullopt;
 
-  // The circles that meet the search rectangle.
+  // The circles, widened by the clearance, that meet the search rectangle: every circle that
+  // decides whether a point of the rectangle keeps the clearance.
   std::vector<Circle> near;
   for (const Circle& c : space.circles) {
-    if (distanceToRect(r, {c.x, c.y}) < c.r) near.push_back(c);
+    const Circle wide{c.x, c.y, c.r + clearance};
+    if (distanceToRect(r, {wide.x, wide.y}) < wide.r) near.push_back(wide);
   }
-
-  // Accept within the window up to the nudge (a candidate on a window edge may be pushed a
-  // hair across it).
+  // Free and clear: free on the map, inside the rectangle (up to the nudge: a candidate on
+  // its edge may be pushed a hair across), outside every widened circle.
   const double slack = kNudgeRelative * std::max({1.0, std::abs(goal.x), std::abs(goal.y)});
+  auto clear = [&](Vec2 p) {
+    if (!map.isFree(p) || p.x < r.min.x - slack || p.x > r.max.x + slack || p.y < r.min.y - slack ||
+        p.y > r.max.y + slack) {
+      return false;
+    }
+    for (const Circle& c : near) {
+      const double dx = p.x - c.x, dy = p.y - c.y;
+      if (!(dx * dx + dy * dy > c.r * c.r)) return false;
+    }
+    return true;
+  };
+
   double best_d = std::numeric_limits<double>::infinity();
   std::optional<Vec2> best;
+  // Each candidate moved off the rims it touches; when that leaves the rectangle (a vertex
+  // on its edge), moved only as far as it must be to be free.
   auto consider = [&](Vec2 p) {
-    p = nudgeOff(clampTo(r, p), near);
-    if (std::abs(p.x - goal.x) > tolerance + slack || std::abs(p.y - goal.y) > tolerance + slack) {
+    p = clampTo(r, p);
+    for (bool always : {true, false}) {
+      const Vec2 q = nudgeOff(p, near, always);
+      const double d = common::distance(q, goal);
+      if (!clear(q)) continue;
+      if (d < best_d) {
+        best_d = d;
+        best = q;
+      }
       return;
-    }
-    const double d = common::distance(p, goal);
-    if (d < best_d && map.isFree(p)) {
-      best_d = d;
-      best = p;
     }
   };
 

@@ -5,6 +5,7 @@
 
 #include "goal_tolerance.hpp"
 #include "ros_path.hpp"
+#include "text.hpp"
 
 namespace hppm::server::ros2face {
 
@@ -13,21 +14,9 @@ namespace {
 using common::Status;
 using common::StatusCode;
 
-std::string num(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.9g", v);
-  return buf;
-}
-
-std::string point(common::Vec2 p) {
-  char buf[96];
-  std::snprintf(buf, sizeof buf, "(%.9g, %.9g)", p.x, p.y);
-  return buf;
-}
-
 Status finite(double v, const std::string& field) {
   if (std::isfinite(v)) return {};
-  return {StatusCode::InvalidRequest, field + ": must be finite (got " + num(v) + ")"};
+  return {StatusCode::InvalidRequest, field + ": must be finite (got " + numberText(v) + ")"};
 }
 
 Status checkPose(const ros2::PoseStamped& p, const std::string& name,
@@ -67,12 +56,12 @@ bool isMapFrame(const std::string& frame_id, const std::string& map_frame) {
 common::Result<RosPlanQuery> checkPlanRequest(const ros2::PoseStamped& start,
                                               const ros2::PoseStamped& goal, double tolerance,
                                               const common::PreparedMap& map,
-                                              const std::string& map_frame) {
+                                              const std::string& map_frame, double goal_clearance) {
   if (Status s = checkPose(start, "start", map_frame); !s) return s;
   if (Status s = checkPose(goal, "goal", map_frame); !s) return s;
   if (!std::isfinite(tolerance) || tolerance < 0.0) {
     return Status{StatusCode::InvalidRequest,
-                  "tolerance: must be a finite number >= 0 (got " + num(tolerance) + ")"};
+                  "tolerance: must be a finite number >= 0 (got " + numberText(tolerance) + ")"};
   }
   auto q = unitOrientation(goal.pose.orientation, "goal.pose.orientation");
   if (!q) return q.status();
@@ -85,20 +74,20 @@ common::Result<RosPlanQuery> checkPlanRequest(const ros2::PoseStamped& start,
   const common::Bounds& area = map.map().bounds;
   if (!area.contains(out.start)) {
     return Status{StatusCode::StartNotFree,
-                  "start " + point(out.start) + " is outside the map " + rect(area)};
+                  "start " + pointText(out.start) + " is outside the map " + rect(area)};
   }
   if (!area.contains(out.goal)) {
     return Status{StatusCode::GoalNotFree,
-                  "goal " + point(out.goal) + " is outside the map " + rect(area)};
+                  "goal " + pointText(out.goal) + " is outside the map " + rect(area)};
   }
   if (!map.isFree(out.goal)) {
-    const auto moved = nearestFreeWithin(map, out.goal, tolerance);
+    const auto moved = nearestFreeWithin(map, out.goal, tolerance, goal_clearance);
     if (!moved) {
       return Status{StatusCode::GoalNotFree,
-                    "goal " + point(out.goal) +
+                    "goal " + pointText(out.goal) +
                         " is not free (an obstacle, grown by the robot radius, or the map "
                         "edge) and no free point lies within the tolerance of " +
-                        num(tolerance) + " m"};
+                        numberText(tolerance) + " m"};
     }
     out.goal = *moved;
     out.goal_moved = true;

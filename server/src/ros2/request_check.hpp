@@ -33,12 +33,14 @@ bool isMapFrame(const std::string& frame_id, const std::string& map_frame);
 /// - the goal orientation a rotation (unitOrientation), else InvalidRequest;
 /// - start and goal inside the map's rectangle, else StartNotFree / GoalNotFree ("... is
 ///   outside the map [x0, x1] x [y0, y1]");
-/// - a goal that is not free is moved to nearestFreeWithin(tolerance), else GoalNotFree
-///   ("goal (x, y) is not free and no free point lies within the tolerance of t m").
+/// - a goal that is not free is moved to nearestFreeWithin(tolerance, goal_clearance), else
+///   GoalNotFree ("goal (x, y) is not free ... and no free point lies within the tolerance
+///   of t m").
 /// A start that is not free is left to admission (StartNotFree names the obstacle).
 common::Result<RosPlanQuery> checkPlanRequest(const ros2::PoseStamped& start,
                                               const ros2::PoseStamped& goal, double tolerance,
                                               const common::PreparedMap& map,
-                                              const std::string& map_frame);
+                                              const std::string& map_frame,
+                                              double goal_clearance = 0.0);
 
 }  // namespace hppm::server::ros2face

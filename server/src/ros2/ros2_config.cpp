@@ -1,8 +1,8 @@
 #include <cmath>
-#include <sstream>
 
 #include "hppm/ros2/names.hpp"
 #include "ros2_config_json.hpp"
+#include "text.hpp"
 
 namespace hppm::server {
 
@@ -13,12 +13,6 @@ using nlohmann::json;
 
 Status bad(const std::string& path, const std::string& what, const std::string& got) {
   return {common::StatusCode::InvalidRequest, path + ": " + what + " (got " + got + ")"};
-}
-
-std::string num(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
 }
 
 // JSON type checks only; ranges are validateRos2Config()'s, so the flag path and programmatic
@@ -57,10 +51,10 @@ Status read(const json& v, const std::string& path, common::Strategy& out) {
 
 Status range(double v, double lo, double hi, const std::string& path, bool lo_open = false) {
   if (std::isfinite(v) && v <= hi && (lo_open ? v > lo : v >= lo)) return {};
-  return bad(
-      path,
-      "must be a number in " + std::string(lo_open ? "(" : "[") + num(lo) + ", " + num(hi) + "]",
-      num(v));
+  return bad(path,
+             "must be a number in " + std::string(lo_open ? "(" : "[") + ros2face::numberText(lo) +
+                 ", " + ros2face::numberText(hi) + "]",
+             ros2face::numberText(v));
 }
 
 Status rangeU(std::uint32_t v, std::uint32_t lo, std::uint32_t hi, const std::string& path) {

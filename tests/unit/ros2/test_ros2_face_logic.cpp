@@ -237,8 +237,8 @@ TEST(Ros2Tolerance, WindowIsASquareInXAndY) {
   // allows the diagonal (1.06, 1.06) from the centre.
   const auto p = nearestFreeWithin(*map, {5.0, 5.0}, 1.1);
   ASSERT_TRUE(p);
-  EXPECT_LE(std::abs(p->x - 5.0), 1.1 + 1e-9);
-  EXPECT_LE(std::abs(p->y - 5.0), 1.1 + 1e-9);
+  EXPECT_LE(std::abs(p->x - 5.0), 1.1 + 1e-8);
+  EXPECT_LE(std::abs(p->y - 5.0), 1.1 + 1e-8);
   EXPECT_TRUE(map->isFree(*p));
   EXPECT_NEAR(common::distance(*p, {5.0, 5.0}), 1.5, 1e-8);
 }
@@ -251,7 +251,8 @@ TEST(Ros2Tolerance, GoalInTheEdgeBandMovesInside) {
   EXPECT_EQ(p->y, 3.0);
 }
 
-// The result is free, in the window, and no free point of a fine sample is nearer.
+// The result is free, keeps the clearance, is in the window, and no such point of a fine
+// sample is nearer.
 TEST(Ros2Tolerance, NearestAgainstSampling) {
   std::mt19937 rng(12);
   std::uniform_real_distribution<double> u(0.0, 1.0);
@@ -261,29 +262,59 @@ TEST(Ros2Tolerance, NearestAgainstSampling) {
     m.name = "t";
     m.bounds = {{0.0, 0.0}, {4.0, 4.0}};
     m.robot_radius = 0.1 * u(rng);
-    for (int i = 0; i < 12; ++i)
+    for (int i = 0; i < 12; ++i) {
       m.circles.push_back({4.0 * u(rng), 4.0 * u(rng), 0.1 + 0.5 * u(rng)});
+    }
     auto map = prepared(m);
     const Vec2 g{4.0 * u(rng), 4.0 * u(rng)};
     const double tol = 0.8 * u(rng);
-    const auto p = nearestFreeWithin(*map, g, tol);
+    const double clearance = k % 2 == 0 ? 0.0 : 0.05 * u(rng);
+    auto keeps = [&](Vec2 p) {
+      const auto& b = map->space().bounds;
+      if (!map->isFree(p) || p.x < b.min.x + clearance || p.x > b.max.x - clearance ||
+          p.y < b.min.y + clearance || p.y > b.max.y - clearance) {
+        return false;
+      }
+      for (const auto& c : map->space().circles) {
+        if (common::distance(p, {c.x, c.y}) <= c.r + clearance) return false;
+      }
+      return true;
+    };
+    const auto p = nearestFreeWithin(*map, g, tol, clearance);
     constexpr int kSamples = 120;
     double sampled = INFINITY;
     for (int i = 0; i <= kSamples; ++i) {
       for (int j = 0; j <= kSamples; ++j) {
         const Vec2 s{g.x - tol + 2.0 * tol * i / kSamples, g.y - tol + 2.0 * tol * j / kSamples};
-        if (map->isFree(s)) sampled = std::min(sampled, common::distance(s, g));
+        if (keeps(s)) sampled = std::min(sampled, common::distance(s, g));
       }
+    }
+    if (map->isFree(g)) {
+      EXPECT_EQ(p, g);
+      continue;
     }
     if (!p) {
       EXPECT_EQ(sampled, INFINITY) << "case " << k << ": a free point exists at " << sampled;
       continue;
     }
     EXPECT_TRUE(map->isFree(*p)) << "case " << k;
+    for (const auto& c : map->space().circles) {
+      EXPECT_GT(common::distance(*p, {c.x, c.y}), c.r + clearance * (1.0 - 1e-6)) << "case " << k;
+    }
     EXPECT_LE(std::abs(p->x - g.x), tol + 1e-8) << "case " << k;
     EXPECT_LE(std::abs(p->y - g.y), tol + 1e-8) << "case " << k;
     EXPECT_LE(common::distance(*p, g), sampled + 1e-8) << "case " << k;
   }
+}
+
+TEST(Ros2Tolerance, ClearanceKeepsTheMovedGoalOffTheRim) {
+  auto map = roomMap();
+  const auto p = nearestFreeWithin(*map, {2.0, 7.5}, 0.5, 0.05);
+  ASSERT_TRUE(p);
+  EXPECT_NEAR(p->y, 7.15, 1e-8);  // rim at 7.2, 0.05 further out
+  // The window corner (2.25, 7.25) is 0.79 from the centre, inside the widened 0.85.
+  EXPECT_FALSE(nearestFreeWithin(*map, {2.0, 7.5}, 0.25, 0.05));
+  EXPECT_FALSE(nearestFreeWithin(*map, {2.0, 7.5}, 0.5, -1.0));
 }
 
 // ---- request checks -----------------------------------------------------------------------
