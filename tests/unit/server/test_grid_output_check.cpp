@@ -73,7 +73,7 @@ TEST(GridOutputCheck, AnOkPathThroughABlockedCellIsInvalid) {
   job.request.goal = {9.0, 2.5};  // clear of cell (5, 5) by more than the robot radius
   job.request.start = {1.0, 2.5};
   EXPECT_EQ(runJob(straight, job, {}, exec, 100, nullptr).status, StatusCode::Ok);
-  job.grid = nullptr;  // without the grid only the circles judge
+  job.grid = nullptr;  // without a grid, no grid check (the backend answers for the circles)
   job.request.start = {1.0, 5.5};
   job.request.goal = {9.0, 5.5};
   EXPECT_EQ(runJob(straight, job, {}, exec, 100, nullptr).status, StatusCode::Ok);
