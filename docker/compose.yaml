@@ -45,3 +45,19 @@ services:
     command: ["--domain", "0", "plan", "--map", "paper-200-s1",
               "--queries", "/opt/hppm/share/hppm/maps/paper-200-s1.queries.json", "--json"]
     restart: "no"
+
+  # ROS 2 (README "Using hppmd from ROS 2"): hppmd with its ROS 2 face (--ros2) on the host
+  # network, where ROS 2 nodes on rmw_cyclonedds_cpp (RMW_IMPLEMENTATION=rmw_cyclonedds_cpp)
+  # find it by multicast discovery on the same ROS_DOMAIN_ID. It takes the map from /map
+  # (e.g. nav2_map_server), serves nav_msgs/srv/GetPlan on /hppm/get_plan and publishes
+  # /plan. Uncomment, then: docker compose -f docker/compose.yaml up -d hppmd-ros2
+  # hppmd-ros2:
+  #   <<: *hppm-image
+  #   network_mode: host
+  #   environment:
+  #     CYCLONEDDS_URI: file:///opt/hppm/share/hppm/cyclonedds-host.xml
+  #   command: ["--config", "/opt/hppm/share/hppm/hppmd.json", "--ros2",
+  #             "--domain", "0"]         # = the robot's ROS_DOMAIN_ID
+  #   stop_signal: SIGTERM
+  #   stop_grace_period: 15s
+  #   restart: unless-stopped

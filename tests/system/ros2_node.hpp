@@ -281,19 +281,25 @@ class Node {
         }
       }
       if (Clock::now() >= end) return std::nullopt;
-      void* samples[1] = {nullptr};
-      dds_sample_info_t info;
-      while (dds_take(reply_reader_, samples, &info, 1, 1) == 1) {
-        const auto* r = static_cast<const hppm_ros2_GetPlanResponseFrame*>(samples[0]);
-        if (info.valid_data && r->header.guid == guid_) {
-          replies_.emplace_back(r->header.seq, pathFrom(r->response.plan));
-        } else if (info.valid_data) {
-          ++foreign_replies_;
-        }
-        dds_return_loan(reply_reader_, samples, 1);
-        samples[0] = nullptr;
-      }
+      drainReplies();
       std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+  }
+
+  /// Takes every reply received so far: ours are kept for awaitReply(), other clients' are
+  /// counted (foreignReplies()) and dropped, as rmw_take_response_request() does.
+  void drainReplies() {
+    void* samples[1] = {nullptr};
+    dds_sample_info_t info;
+    while (dds_take(reply_reader_, samples, &info, 1, 1) == 1) {
+      const auto* r = static_cast<const hppm_ros2_GetPlanResponseFrame*>(samples[0]);
+      if (info.valid_data && r->header.guid == guid_) {
+        replies_.emplace_back(r->header.seq, pathFrom(r->response.plan));
+      } else if (info.valid_data) {
+        ++foreign_replies_;
+      }
+      dds_return_loan(reply_reader_, samples, 1);
+      samples[0] = nullptr;
     }
   }
 

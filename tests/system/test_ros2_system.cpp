@@ -105,6 +105,17 @@ std::string awaitFailure(std::uint32_t domain, const std::string& needle,
   return "(not found; last: \"" + last + "\")";
 }
 
+// Waits until `pred()` holds, at most `limit` (a failure bound, not a timing assertion).
+template <typename Pred>
+bool eventually(Pred pred, std::chrono::milliseconds limit = 30s) {
+  const auto end = std::chrono::steady_clock::now() + limit;
+  while (std::chrono::steady_clock::now() < end) {
+    if (pred()) return true;
+    std::this_thread::sleep_for(5ms);
+  }
+  return pred();
+}
+
 double yaw(double qz, double qw) {
   return 2.0 * std::atan2(qz, qw);
 }
@@ -175,7 +186,7 @@ TEST(Ros2System, MapInGetPlanGoodAndBadRequestsPathsOut) {
 
   ASSERT_TRUE(node.publishMap(rosGrid(turtlebotGrid())));
   ASSERT_TRUE(awaitHeld(kDomain, "ros/map", 1)) << server.log();
-  while (node.planPublishers() == 0) std::this_thread::sleep_for(5ms);
+  ASSERT_TRUE(eventually([&] { return node.planPublishers() > 0; }));
 
   // Good requests across the arena, between the pillars.
   const std::vector<std::pair<Pose2, Pose2>> good = {
@@ -311,7 +322,7 @@ TEST(Ros2System, RvizGoalFlowAndHppmPathsOnPlan) {
   const common::GridChecker checker(turtlebotGrid(), common::UnknownPolicy::Obstacle);
   ASSERT_TRUE(node.publishMap(rosGrid(turtlebotGrid())));
   ASSERT_TRUE(awaitHeld(kDomain, "ros/map", 1)) << server.log();
-  while (node.planPublishers() == 0) std::this_thread::sleep_for(5ms);
+  ASSERT_TRUE(eventually([&] { return node.planPublishers() > 0; }));
 
   // A goal before any start pose: logged, nothing planned.
   ASSERT_TRUE(node.publishGoal(at(2.0, 0.5)));
@@ -321,7 +332,9 @@ TEST(Ros2System, RvizGoalFlowAndHppmPathsOnPlan) {
   // RViz: "2D Pose Estimate", then "2D Goal Pose" (twice: the second plan starts at the
   // same start pose).
   ASSERT_TRUE(node.publishStart(at(-2.0, -0.5)));
-  std::this_thread::sleep_for(200ms);  // the start pose is read before the goal
+  // The start and goal topics are separate readers: no order between them on the wire.
+  ASSERT_TRUE(eventually(
+      [&] { return server.log().find("ros2 start pose on /initialpose") != std::string::npos; }));
   ASSERT_TRUE(node.publishGoal(at(2.0, 0.5, 1.0)));
   auto plans = node.awaitPlans(1, 30s);
   ASSERT_EQ(plans.size(), 1u) << server.log();
@@ -381,8 +394,15 @@ TEST(Ros2System, ClientsAreAnsweredByGuidWithAndWithoutClientIds) {
   EXPECT_TRUE(ra2->poses.empty());
   EXPECT_EQ(rb1->poses.front().x, -1.5);
   EXPECT_EQ(rb2->poses.back().x, 0.6);
-  EXPECT_GE(a.foreignReplies(), 1u);
-  EXPECT_GE(b.foreignReplies(), 1u);
+  // Each also receives the other's two replies, and skips them.
+  EXPECT_TRUE(eventually([&] {
+    a.drainReplies();
+    return a.foreignReplies() >= 2;
+  })) << a.foreignReplies();
+  EXPECT_TRUE(eventually([&] {
+    b.drainReplies();
+    return b.foreignReplies() >= 2;
+  })) << b.foreignReplies();
   EXPECT_NE(a.guid(), b.guid());
   EXPECT_EQ(server.stop(), 0) << server.log();
 }

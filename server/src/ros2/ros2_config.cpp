@@ -1,5 +1,6 @@
 #include <cmath>
 
+#include "hppm/common/map_id.hpp"
 #include "hppm/ros2/names.hpp"
 #include "ros2_config_json.hpp"
 #include "text.hpp"
@@ -133,11 +134,11 @@ Status validateRos2Config(const Ros2Config& c, std::uint32_t max_map_id_bytes) {
   if (Status s = rosName(c.plan_topic, "ros2.plan_topic", true); !s) return s;
   if (Status s = rosName(c.goal_topic, "ros2.goal_topic", true); !s) return s;
   if (Status s = rosName(c.start_topic, "ros2.start_topic", c.goal_topic.empty()); !s) return s;
-  if (c.map_id.empty() || c.map_id.size() > max_map_id_bytes) {
-    return bad(
-        "ros2.map_id",
-        "must be 1 to " + std::to_string(max_map_id_bytes) + " bytes (limits.max_string_length)",
-        "\"" + c.map_id + "\"");
+  // The one map-id rule (hppm/common/map_id.hpp), within limits.max_string_length.
+  if (Status s = common::validateMapId(c.map_id, "ros2.map_id", common::StatusCode::InvalidRequest,
+                                       max_map_id_bytes);
+      !s) {
+    return {common::StatusCode::InvalidRequest, s.message()};
   }
   // A tf frame id: no leading '/' (tf2 strips it, we compare without it), no whitespace.
   if (c.frame_id.empty() || c.frame_id.front() == '/' ||

@@ -43,6 +43,9 @@ constexpr std::size_t kTakeBatch = 16;
 // Failure lines: 20 per second sustained, bursts of 50 (a misconfigured client can flood).
 constexpr double kFailLogRate = 20.0;
 constexpr double kFailLogBurst = 50.0;
+// Replies waiting for their client's reader at most: beyond it the oldest is dropped (a
+// client flooding requests whose reply reader never matches must not grow memory).
+constexpr std::size_t kMaxWaitingReplies = 4096;
 // The service id counter of rmw_cyclonedds's get_unique_csid (one service here).
 constexpr std::uint32_t kServiceIdCounter = 1;
 
@@ -208,6 +211,12 @@ struct Ros2Face::Impl {
   void queueOut(Outgoing out) {
     out.give_up = Clock::now() + std::chrono::milliseconds(rc.reply_wait_ms);
     if (out.request.kind == Kind::Goal && !out.ok) return;  // nothing to publish
+    if (waiting.size() >= kMaxWaitingReplies) {
+      count(&Counters::replies_dropped);
+      failures.warn(label(waiting.front().request) + ": reply dropped: " +
+                    std::to_string(kMaxWaitingReplies) + " replies already wait for their clients");
+      waiting.erase(waiting.begin());
+    }
     waiting.push_back(std::move(out));
   }
 

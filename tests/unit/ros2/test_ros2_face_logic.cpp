@@ -117,6 +117,8 @@ TEST(Ros2Config, ErrorsNameTheJsonPath) {
   EXPECT_EQ(err(R"({"goal_topic": "/goal_pose", "start_topic": ""})").rfind("ros2.start_topic", 0),
             0u);
   EXPECT_EQ(err(R"({"map_id": ""})").rfind("ros2.map_id: ", 0), 0u);
+  EXPECT_EQ(err(R"({"map_id": "../etc"})").rfind("ros2.map_id: ", 0), 0u);
+  EXPECT_EQ(err(R"({"map_id": "ros map"})").rfind("ros2.map_id: ", 0), 0u);
   EXPECT_EQ(err(R"({"frame_id": "/map"})").rfind("ros2.frame_id: ", 0), 0u);
   EXPECT_EQ(err(R"({"robot_radius_m": -1})").rfind("ros2.robot_radius_m: ", 0), 0u);
   EXPECT_EQ(
