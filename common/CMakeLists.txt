@@ -34,6 +34,9 @@ add_library(hppm_common STATIC
   src/grid/distance_transform.cpp
   src/grid/grid_cover.cpp
   src/grid/grid_check.cpp
+  src/grid/grid_map.cpp
+  src/grid/grid_sidecar.cpp
+  src/grid/grid_png.cpp
   # strategies/: the leg tracer every strategy uses; direct; complex maps (section V and beyond): free-space grids, no_path
   # proof, roadmap, shortening, auxiliary points (eqs. 17-18), local confined maps, paper +
   # robust

@@ -11,6 +11,7 @@ add_executable(hppm_cli
   remote_support.cpp
   status_command.cpp
   maps_command.cpp
+  grid_support.cpp
 )
 set_target_properties(hppm_cli PROPERTIES OUTPUT_NAME hppm)
 target_compile_definitions(hppm_cli PRIVATE HPPM_VERSION="${PROJECT_VERSION}")

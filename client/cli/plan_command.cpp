@@ -5,6 +5,7 @@
 #include "args.hpp"
 #include "command.hpp"
 #include "exit_codes.hpp"
+#include "grid_support.hpp"
 #include "hppm/common/map_io.hpp"
 #include "plan_support.hpp"
 
@@ -25,7 +26,10 @@ void printPlanHelp(std::ostream& out) {
          "\n"
          "Input:\n"
          "  --local                 plan in-process on a map file\n"
-         "  --map FILE              map file (hppm-map/1, see formats/map-v1.md)\n"
+         "  --map FILE              map file (hppm-map/1, see formats/map-v1.md), or with\n"
+         "                          --local an occupancy grid: a ROS map_server .yaml or a\n"
+         "                          MovingAI .map (formats/occupancy-grids.md); results are in\n"
+         "                          the map's world coordinates, every path checked on the grid\n"
          "  --start X,Y --goal X,Y  one query\n"
          "  --queries FILE          a batch (hppm-queries/1); results in query order\n"
          "Output:\n"
@@ -43,6 +47,9 @@ void printPlanHelp(std::ostream& out) {
          "  --wall-repulsion P      |p_i| of the four walls (default automatic)\n"
          "  --threads N             local planning threads (default: number of cores)\n"
          "  --timeout S             remote: seconds to wait for the server (default 10)\n"
+         "Occupancy-grid maps (--local --map FILE.yaml|FILE.map):\n"
+      << kGridFlagsHelp
+      << "  (--robot-radius is required)\n"
          "\n"
          "Exit status: 0 every query ok; 1 some query not ok; 2 usage error; 3 bad map or\n"
          "query file; 4 --svg cannot be written; 5 no server answered; 9 internal error\n"
@@ -95,11 +102,31 @@ PlanArgs parsePlanArgs(const std::vector<std::string>& args, bool& help) {
     } else if ((v = in.value("--timeout"))) {
       a.timeout_s = parseDouble(*v, "--timeout");
       if (*a.timeout_s <= 0) throw UsageError("--timeout: must be > 0 seconds");
+    } else if (readGridFlag(in, a.grid)) {
+      // an occupancy-grid flag
     } else {
       in.unknown();
     }
   }
   if (a.map.empty()) throw UsageError("--map is required");
+  if (isGridFile(a.map)) {
+    if (!a.local) {
+      throw UsageError(
+          "an occupancy-grid file plans with --local; for hppmd, upload it first "
+          "(hppm maps upload " +
+          a.map + " --robot-radius R) and plan on its id");
+    }
+    if (!a.grid.robot_radius) {
+      throw UsageError(
+          "--robot-radius R is required with an occupancy-grid map (metres; cells "
+          "for a MovingAI .map)");
+    }
+  } else if (a.grid.robot_radius || !a.grid.name.empty() || a.grid.tolerance != 0 ||
+             a.grid.unknown != UnknownPolicy::Obstacle) {
+    throw UsageError(
+        "--robot-radius, --unknown, --tolerance and --name go with an occupancy-grid --map "
+        "(.yaml or .map); a map file carries its own robot_radius");
+  }
   const bool single = a.start || a.goal;
   if (single && !a.queries_file.empty()) {
     throw UsageError("give either --start/--goal or --queries, not both");
@@ -111,7 +138,16 @@ PlanArgs parsePlanArgs(const std::vector<std::string>& args, bool& help) {
 }
 
 int runLocalPlan(const PlanArgs& args) {
-  Result<Map> map = loadMapFile(args.map);
+  std::shared_ptr<const GridMap> grid;
+  Result<Map> map = Status{StatusCode::InvalidMap, ""};
+  if (isGridFile(args.map)) {
+    int code = kExitOk;
+    grid = loadGridMap(args.map, args.grid, "hppm", std::cerr, code);
+    if (!grid) return code;
+    map = grid->prepared().map();
+  } else {
+    map = loadMapFile(args.map);
+  }
   if (!map) {
     std::cerr << "hppm: error: " << map.status().message() << "\n";
     return kExitBadInput;
@@ -132,6 +168,10 @@ int runLocalPlan(const PlanArgs& args) {
     queries.push_back({*args.start, *args.goal});
   }
 
+  if (grid) {
+    const std::vector<PlanResult> results = planLocally(*grid, queries, args);
+    return reportResults(map.value(), queries, results, args, std::cout, std::cerr, grid.get());
+  }
   auto prepared = PreparedMap::build(map.value());
   if (!prepared) {
     std::cerr << "hppm: error: " << args.map << ": " << prepared.status().message() << "\n";

@@ -4,6 +4,7 @@
 #include <functional>
 #include <memory>
 
+#include "hppm/common/grid_map.hpp"
 #include "hppm/common/stop_condition.hpp"
 #include "hppm/common/task_executor.hpp"
 #include "hppm/common/worker_pool.hpp"
@@ -21,14 +22,16 @@ double msSince(Clock::time_point t0) {
 
 // A request plan() refuses (start/goal not free, non-finite...) comes back as this query's
 // result; the batch goes on.
-PlanResult planOne(const PreparedMap& map, const Query& query, const PlannerOptions& options,
-                   TaskExecutor& executor) {
+PlanResult planOne(const PreparedMap* map, const GridMap* grid, const Query& query,
+                   const PlannerOptions& options, TaskExecutor& executor) {
   const auto t0 = Clock::now();
   // The query's one deadline: its budget from its start.
   const StopCondition stop(StopCondition::deadlineAfter(t0, options.deadline_ms), CancelToken{});
   PlanResult result;
   try {
-    return plan(map, {query.start, query.goal, options}, stop, executor);
+    const PlanRequest request{query.start, query.goal, options};
+    return grid != nullptr ? planOnGrid(*grid, request, stop, executor)
+                           : plan(*map, request, stop, executor);
   } catch (const std::exception& e) {  // plan() promises not to throw; a firewall anyway
     result = failedResult({StatusCode::Internal, std::string("planner threw: ") + e.what()},
                           options.strategy);
@@ -42,8 +45,10 @@ PlanResult planOne(const PreparedMap& map, const Query& query, const PlannerOpti
 
 }  // namespace
 
-std::vector<PlanResult> planLocally(const PreparedMap& map, const std::vector<Query>& queries,
-                                    const PlanArgs& args) {
+namespace {
+
+std::vector<PlanResult> planAll(const PreparedMap* map, const GridMap* grid,
+                                const std::vector<Query>& queries, const PlanArgs& args) {
   // N threads = the calling thread + N-1 workers (WorkerPool::runAll lets the caller help).
   std::unique_ptr<TaskExecutor> executor;
   if (args.threads <= 1) {
@@ -55,10 +60,23 @@ std::vector<PlanResult> planLocally(const PreparedMap& map, const std::vector<Qu
   std::vector<std::function<void()>> tasks;
   tasks.reserve(queries.size());
   for (std::size_t i = 0; i < queries.size(); ++i) {
-    tasks.push_back([&, i] { results[i] = planOne(map, queries[i], args.options, *executor); });
+    tasks.push_back(
+        [&, i] { results[i] = planOne(map, grid, queries[i], args.options, *executor); });
   }
   executor->runAll(tasks);
   return results;
+}
+
+}  // namespace
+
+std::vector<PlanResult> planLocally(const PreparedMap& map, const std::vector<Query>& queries,
+                                    const PlanArgs& args) {
+  return planAll(&map, nullptr, queries, args);
+}
+
+std::vector<PlanResult> planLocally(const GridMap& map, const std::vector<Query>& queries,
+                                    const PlanArgs& args) {
+  return planAll(nullptr, &map, queries, args);
 }
 
 }  // namespace hppm::cli

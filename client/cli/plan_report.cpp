@@ -63,7 +63,7 @@ void printHuman(std::ostream& out, const Map& map, const std::vector<Query>& que
 
 int reportResults(const Map& map, const std::vector<Query>& queries,
                   const std::vector<PlanResult>& results, const PlanArgs& args, std::ostream& out,
-                  std::ostream& err) {
+                  std::ostream& err, const GridMap* grid) {
   if (args.json) {
     for (const PlanResult& r : results) out << pathResultJson(r) << "\n";
   } else {
@@ -83,6 +83,10 @@ int reportResults(const Map& map, const std::vector<Query>& queries,
       drawn.push_back({queries[i].start, queries[i].goal, &results[i]});
     }
     SvgOptions options;
+    if (grid != nullptr) {
+      options.grid = &grid->grid();
+      options.grid_unknown = grid->unknownPolicy();
+    }
     options.title = map.name + "  (" + std::string(strategyName(args.options.strategy)) + ")";
     if (const Status s = writeTextFile(args.svg_file, renderSvg(map, drawn, options)); !s) {
       err << "hppm: error: " << s.message() << "\n";

@@ -10,6 +10,8 @@
 #include <vector>
 
 #include "command.hpp"
+#include "grid_support.hpp"
+#include "hppm/common/grid_map.hpp"
 #include "hppm/common/map.hpp"
 #include "hppm/common/plan_result.hpp"
 #include "hppm/common/planner.hpp"
@@ -35,6 +37,8 @@ struct PlanArgs {
   unsigned threads = 1;  ///< --threads: local planning threads (>= 1)
   /// --timeout S (remote only), seconds: bounds the wait for a server; see remote_support.hpp.
   std::optional<double> timeout_s;
+  /// --robot-radius, --unknown, --tolerance, --name: for an occupancy-grid --map (.yaml/.map).
+  GridFlags grid;
 };
 
 /// Plans every query on the prepared map with `threads` local threads: queries run in
@@ -44,11 +48,18 @@ std::vector<common::PlanResult> planLocally(const common::PreparedMap& map,
                                             const std::vector<common::Query>& queries,
                                             const PlanArgs& args);
 
-/// Prints the results (JSON lines or human-readable) to `out`, writes the SVG if asked,
-/// and maps the outcome to an exit code (kExitOk, kExitQueryFailed or kExitOutputError).
+/// The same on an occupancy grid (common::planOnGrid: every ok path passes the exact grid
+/// check).
+std::vector<common::PlanResult> planLocally(const common::GridMap& map,
+                                            const std::vector<common::Query>& queries,
+                                            const PlanArgs& args);
+
+/// Prints the results (JSON lines or human-readable) to `out`, writes the SVG if asked (with
+/// `grid` drawn underneath when given), and maps the outcome to an exit code (kExitOk,
+/// kExitQueryFailed or kExitOutputError).
 int reportResults(const common::Map& map, const std::vector<common::Query>& queries,
                   const std::vector<common::PlanResult>& results, const PlanArgs& args,
-                  std::ostream& out, std::ostream& err);
+                  std::ostream& out, std::ostream& err, const common::GridMap* grid = nullptr);
 
 /// `hppm plan` without --local: through hppmd. Provided by the client work; until then it
 /// reports that this build has no service client.

@@ -29,13 +29,17 @@ common::Result<PlanJob> admit(ReceivedRequest in, const ServerConfig& config,
     if (!found) return found.status();
     MapVersion held = std::move(found).value();
     job.map = std::move(held.map);
-    job.grid = std::move(held.grid);  // a map converted from a grid: runJob checks on it too
+    job.grid = std::move(held.grid);
     job.map_version = held.version;
   }
   job.map_id = std::move(in.map_id);
   job.request = std::move(in.request);
   job.request.options = completeOptions(job.request.options, config);
-  if (job.map) {
+  if (job.grid) {
+    // Imported grid: start and goal are judged on the grid itself (a point in the cover's
+    // tolerance band is a valid start; planOnGrid joins it to the circles).
+    if (common::Status s = common::validateGridRequest(*job.grid, job.request); !s) return s;
+  } else if (job.map) {
     if (common::Status s = common::validateRequest(*job.map, job.request); !s) return s;
   }
   job.deadline =

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "hppm/common/grid_sidecar.hpp"
 #include "hppm/common/limits.hpp"
 #include "ros2/ros2_config_json.hpp"
 
@@ -117,6 +118,24 @@ void parsePlanner(const json& j, common::PlannerOptions& o) {
   }
 }
 
+void parseGridMaps(const json& j, GridMapDefaults& g) {
+  if (!j.is_object()) fail("grid_maps", "must be an object", j);
+  for (const auto& [key, v] : j.items()) {
+    const std::string path = "grid_maps." + key;
+    if (key == "robot_radius") {
+      g.robot_radius = readDouble(v, path, 0.0, 1e9);
+    } else if (key == "tolerance") {
+      g.tolerance = readDouble(v, path, 0.0, 1e9);
+    } else if (key == "unknown") {
+      const auto p = common::parseUnknownPolicy(readString(v, path));
+      if (!p) fail(path, "must be \"obstacle\" or \"free\"", v);
+      g.unknown = *p;
+    } else {
+      fail(path, "unknown key", v);
+    }
+  }
+}
+
 Status invalid(std::string text) {
   return {StatusCode::InvalidRequest, std::move(text)};
 }
@@ -198,6 +217,8 @@ common::Result<ServerConfig> parseConfig(const std::string& json_text,
         parsePlanner(v, c.planner);
       } else if (key == "map_dir") {
         c.map_dir = resolve(base_dir, readString(v, key));
+      } else if (key == "grid_maps") {
+        parseGridMaps(v, c.grid_maps);
       } else if (key == "map_versions_kept") {
         c.map_versions_kept = readUint(v, key, 1, 100);
       } else if (key == "max_maps") {
@@ -355,7 +376,8 @@ std::string usageText() {
          "CYCLONEDDS_URI unless the config names dds_profile). Flags override the config file.\n"
          "  --config FILE      JSON configuration (see config/hppmd.json); default: built-in\n"
          "  --domain N         DDS domain id [0, 232]\n"
-         "  --maps DIR         preload every *.map.json in DIR\n"
+         "  --maps DIR         preload every map in DIR: *.map.json, map_server *.yaml,\n"
+         "                     MovingAI *.map (grid_maps settings, sidecar FILE.hppm.json)\n"
          "  --workers N        worker threads [1, 256]\n"
          "  --queue-capacity N requests accepted but not started before replying busy\n"
          "  --log-level L      trace|debug|info|warn|error|critical|off\n"

@@ -4,6 +4,7 @@
 #include <exception>
 #include <sstream>
 
+#include "hppm/common/grid_map.hpp"
 #include "hppm/common/planner.hpp"
 #include "hppm/server/rate_limiter.hpp"
 
@@ -90,6 +91,12 @@ common::PlanResult runJob(PlannerBackend& backend, const PlanJob& job,
       if (!st) {
         failure = "output check failed: " + st.message();
         result = common::failedResult(st, strategy);
+      } else if (job.grid && result.status == StatusCode::Ok) {
+        // An imported grid is the truth: the exact grid-side check, whatever the backend.
+        if (Status g = job.grid->checker().checkPath(result.path, job.grid->robotRadius()); !g) {
+          failure = "ok path failed the exact check on the occupancy grid (a bug): " + g.message();
+          result = common::failedResult({StatusCode::Internal, failure}, strategy);
+        }
       }
     } else {
       result = common::failedResult({StatusCode::Internal, failure}, strategy);

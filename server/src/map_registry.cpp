@@ -2,7 +2,12 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string_view>
 
+#include "hppm/common/grid_import.hpp"
+#include "hppm/common/grid_sidecar.hpp"
 #include "hppm/common/map_id.hpp"
 #include "hppm/common/map_io.hpp"
 
@@ -16,8 +21,7 @@ MapRegistry::MapRegistry(std::size_t versions_kept, std::size_t max_maps, std::u
       max_maps_(std::max<std::size_t>(1, max_maps)),
       max_circles_(max_circles) {}
 
-common::Result<MapVersion> MapRegistry::add(common::Map map, std::uint32_t version,
-                                            std::shared_ptr<const common::GridChecker> grid) {
+common::Result<MapVersion> MapRegistry::add(common::Map map, std::uint32_t version) {
   // The map's name is its id: the one map-id rule, for uploads, preloaded files and ROS maps.
   if (Status s = common::validateMapId(map.name, "name", StatusCode::InvalidMap); !s) return s;
   if (map.circles.size() > max_circles_) {
@@ -28,7 +32,26 @@ common::Result<MapVersion> MapRegistry::add(common::Map map, std::uint32_t versi
   std::string id = map.name;
   auto prepared = common::PreparedMap::build(std::move(map));
   if (!prepared) return prepared.status();
+  return store(std::move(id), Held{prepared.value(), nullptr}, version);
+}
 
+common::Result<MapVersion> MapRegistry::addGrid(std::shared_ptr<const common::GridMap> grid,
+                                                std::uint32_t version) {
+  if (!grid) return Status{StatusCode::InvalidMap, "grid: no grid map given"};
+  const common::Map& map = grid->prepared().map();
+  if (Status s = common::validateMapId(map.name, "name", StatusCode::InvalidMap); !s) return s;
+  if (map.circles.size() > max_circles_) {
+    return Status{StatusCode::RequestTooLarge,
+                  "circles: the grid converts to " + std::to_string(map.circles.size()) +
+                      " circles, at most " + std::to_string(max_circles_) +
+                      " allowed (limits.max_circles)"};
+  }
+  std::string id = map.name;
+  auto prepared = grid->preparedPtr();
+  return store(std::move(id), Held{std::move(prepared), std::move(grid)}, version);
+}
+
+common::Result<MapVersion> MapRegistry::store(std::string id, Held held, std::uint32_t version) {
   std::lock_guard lock(mutex_);
   auto it = maps_.find(id);
   if (it == maps_.end()) {
@@ -51,9 +74,9 @@ common::Result<MapVersion> MapRegistry::add(common::Map map, std::uint32_t versi
                                                       std::to_string(newest) + " (got " +
                                                       std::to_string(version) + "; 0 = next)"};
   }
-  versions.emplace(version, Held{prepared.value(), grid});
+  versions.emplace(version, held);
   while (versions.size() > versions_kept_) versions.erase(versions.begin());
-  return MapVersion{id, version, prepared.value(), std::move(grid)};
+  return MapVersion{id, version, std::move(held.map), std::move(held.grid)};
 }
 
 common::Result<MapVersion> MapRegistry::find(const std::string& id, std::uint32_t version) const {
@@ -98,36 +121,133 @@ std::size_t MapRegistry::size() const {
   return maps_.size();
 }
 
-std::vector<PreloadOutcome> preloadMaps(MapRegistry& registry, const std::string& dir) {
+namespace {
+
+bool endsWith(const std::string& s, std::string_view suffix) {
+  return s.size() >= suffix.size() &&
+         s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+/// The images the map_server YAML files of the folder name, by absolute path, and which YAML.
+std::map<std::string, std::string> imagesNamed(const std::vector<std::filesystem::path>& yamls) {
+  std::map<std::string, std::string> out;
+  for (const auto& y : yamls) {
+    std::ifstream in(y, std::ios::binary);
+    std::ostringstream text;
+    text << in.rdbuf();
+    auto parsed = common::parseMapServerYaml(text.str(), y.string());
+    if (!parsed) continue;
+    std::error_code ec;
+    const auto img = std::filesystem::weakly_canonical(parsed.value().image, ec);
+    if (!ec) out.emplace(img.string(), y.filename().string());
+  }
+  return out;
+}
+
+PreloadOutcome loadGrid(MapRegistry& registry, const std::filesystem::path& file,
+                        const GridMapDefaults& defaults) {
+  PreloadOutcome o;
+  o.file = file.string();
+  common::GridMapOptions options;
+  options.robot_radius = defaults.robot_radius;
+  options.unknown = defaults.unknown;
+  options.tolerance = defaults.tolerance;
+  // The id: the file name without its extension (depot.yaml -> depot, arena.map -> arena).
+  options.name = file.stem().string();
+  const std::string sidecar = o.file + std::string(common::kGridSidecarSuffix);
+  std::error_code ec;
+  if (std::filesystem::exists(sidecar, ec)) {
+    std::ifstream in(sidecar, std::ios::binary);
+    std::ostringstream text;
+    text << in.rdbuf();
+    auto side = common::parseGridSidecar(text.str(), sidecar);
+    if (!side) {
+      o.status = side.status();
+      return o;
+    }
+    const common::GridSidecar& sc = side.value();
+    if (sc.name) options.name = *sc.name;
+    if (sc.robot_radius) options.robot_radius = *sc.robot_radius;
+    if (sc.unknown) options.unknown = *sc.unknown;
+    if (sc.tolerance) options.tolerance = *sc.tolerance;
+  }
+  auto grid = common::loadGridFile(o.file);
+  if (!grid) {
+    o.status = grid.status();
+    return o;
+  }
+  auto map = common::GridMap::build(std::move(grid).value(), options);
+  if (!map) {
+    o.status = Status{map.status().code(), o.file + ": " + map.status().message()};
+    return o;
+  }
+  auto added = registry.addGrid(std::move(map).value());
+  if (added) {
+    o.map = added.value();
+  } else {
+    o.status = added.status();
+  }
+  return o;
+}
+
+}  // namespace
+
+std::vector<PreloadOutcome> preloadMaps(MapRegistry& registry, const std::string& dir,
+                                        const GridMapDefaults& grid_defaults) {
   namespace fs = std::filesystem;
   std::vector<PreloadOutcome> out;
   std::vector<fs::path> files;
   std::error_code ec;
   for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
-    const auto name = it->path().filename().string();
-    const std::string suffix = ".map.json";
-    if (name.size() > suffix.size() &&
-        name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0) {
-      files.push_back(it->path());
-    }
+    std::error_code type_ec;
+    if (it->is_regular_file(type_ec)) files.push_back(it->path());
   }
   if (ec) {
-    out.push_back({dir, Status{StatusCode::InvalidRequest, "cannot list: " + ec.message()}, {}});
+    out.push_back(
+        {dir, Status{StatusCode::InvalidRequest, "cannot list: " + ec.message()}, {}, {}});
     return out;
   }
   std::sort(files.begin(), files.end());
+  std::vector<fs::path> yamls;
   for (const auto& f : files) {
+    if (common::gridFileKind(f.string()) == common::GridFileKind::MapServer) yamls.push_back(f);
+  }
+  const auto images = imagesNamed(yamls);
+  for (const auto& f : files) {
+    const std::string name = f.filename().string();
     PreloadOutcome o;
     o.file = f.string();
-    auto map = common::loadMapFile(o.file);
-    if (!map) {
-      o.status = map.status();
-    } else {
-      auto added = registry.add(std::move(map).value());
-      if (added) {
-        o.map = added.value();
+    if (endsWith(name, ".map.json")) {
+      auto map = common::loadMapFile(o.file);
+      if (!map) {
+        o.status = map.status();
       } else {
-        o.status = added.status();
+        auto added = registry.add(std::move(map).value());
+        if (added) {
+          o.map = added.value();
+        } else {
+          o.status = added.status();
+        }
+      }
+    } else if (endsWith(name, std::string(common::kGridSidecarSuffix))) {
+      const std::string grid_file =
+          o.file.substr(0, o.file.size() - common::kGridSidecarSuffix.size());
+      std::error_code e2;
+      o.ignored = fs::exists(grid_file, e2)
+                      ? "options sidecar of " + fs::path(grid_file).filename().string()
+                      : "options sidecar of " + fs::path(grid_file).filename().string() +
+                            ", which is not in the folder";
+    } else if (common::gridFileKind(name)) {
+      o = loadGrid(registry, f, grid_defaults);
+    } else {
+      std::error_code e2;
+      const auto canon = fs::weakly_canonical(f, e2).string();
+      if (auto img = images.find(canon); !e2 && img != images.end()) {
+        o.ignored = "image of " + img->second;
+      } else if (endsWith(name, ".map.scen")) {
+        o.ignored = "a MovingAI scenario file, not a map";
+      } else {
+        o.ignored = "not a map file (maps: *.map.json, map_server *.yaml/*.yml, MovingAI *.map)";
       }
     }
     out.push_back(std::move(o));

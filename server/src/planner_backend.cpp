@@ -8,6 +8,7 @@
 #include <string>
 #include <thread>
 
+#include "hppm/common/grid_map.hpp"
 #include "hppm/common/limits.hpp"
 #include "hppm/common/planner.hpp"
 
@@ -26,6 +27,7 @@ PlanResult CorePlannerBackend::plan(const PlanJob& job, const common::StopCondit
     return common::failedResult({StatusCode::Internal, "job has no prepared map"},
                                 job.request.options.strategy);
   }
+  if (job.grid) return common::planOnGrid(*job.grid, job.request, stop, executor);
   return common::plan(*job.map, job.request, stop, executor);
 }
 

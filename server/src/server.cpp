@@ -329,9 +329,8 @@ struct Server::Impl {
 struct Server::Impl::Ros2Bridge final : public ros2face::Ros2Host {
   explicit Ros2Bridge(Impl& s) : s_(s) {}
 
-  common::Result<MapVersion> storeMap(common::Map map,
-                                      std::shared_ptr<const common::GridChecker> grid) override {
-    auto added = s_.registry.add(std::move(map), 0, std::move(grid));
+  common::Result<MapVersion> storeMap(std::shared_ptr<const common::GridMap> grid) override {
+    auto added = s_.registry.addGrid(std::move(grid));
     if (added) s_.publishEntry(added.value());
     return added;
   }
@@ -419,11 +418,23 @@ common::Result<std::unique_ptr<Server>> Server::create(const ServerConfig& confi
   }
 
   if (!config.map_dir.empty()) {
-    for (const auto& o : preloadMaps(s.registry, config.map_dir)) {
-      if (o.status) {
+    for (const auto& o : preloadMaps(s.registry, config.map_dir, config.grid_maps)) {
+      if (o.loaded() && o.map.grid) {
+        const common::GridCoverStats& g = o.map.grid->coverStats();
+        s.log->info(
+            "preloaded map '{}' v{} from {}: occupancy grid {}x{} ({} blocked cells, unknown "
+            "= {}), {} circles, intrusion <= {:.4g}, robot radius {:.4g}, converted in "
+            "{:.0f} ms",
+            o.map.id, o.map.version, o.file, o.map.grid->grid().width, o.map.grid->grid().height,
+            g.blocked_cells, common::unknownPolicyName(o.map.grid->unknownPolicy()), g.circles,
+            g.max_intrusion, o.map.grid->robotRadius(), g.time_ms);
+        s.publishEntry(o.map);
+      } else if (o.loaded()) {
         s.log->info("preloaded map '{}' v{} ({} circles) from {}", o.map.id, o.map.version,
                     o.map.map->map().circles.size(), o.file);
         s.publishEntry(o.map);
+      } else if (!o.ignored.empty()) {
+        s.log->info("file {} skipped: {}", o.file, o.ignored);
       } else {
         s.log->error("map file {} skipped: {}", o.file, o.status.toString());
       }

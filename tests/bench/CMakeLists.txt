@@ -123,3 +123,18 @@ if(HPPM_BUILD_TESTS)
   target_compile_definitions(test_bench_shortest_path PRIVATE
     HPPM_TEST_MAPS_DIR="${HPPM_TEST_DATA_DIR}/maps")
 endif()
+
+# --- bench_real_maps (GRID): the shared real maps end to end (conversion: circles, circles /
+# blocked cells, intrusion, time; planning: success, median / p95 time, length / reference)
+# side by side with the grid reference planner (grid_reference.cpp), plus a synthetic
+# 4096 x 4096 conversion (see bench_real_maps.cpp).
+add_executable(bench_real_maps bench_real_maps.cpp grid_reference.cpp)
+target_link_libraries(bench_real_maps PRIVATE hppm::common benchmark::benchmark hppm_warnings)
+target_compile_definitions(bench_real_maps PRIVATE
+  HPPM_BENCH_REAL_DIR="${HPPM_TEST_DATA_DIR}/maps/real"
+  HPPM_BENCH_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
+# Smoke run (no timing assertion): every real map converts and plans a few queries; the run
+# fails when an ok path fails the grid check.
+add_test(NAME bench_real_maps_smoke COMMAND bench_real_maps)
+set_tests_properties(bench_real_maps_smoke PROPERTIES LABELS integration TIMEOUT 300
+  ENVIRONMENT "HPPM_BENCH_REAL_QUERIES=3;HPPM_BENCH_CONVERT_ROUNDS=1;HPPM_BENCH_SYNTHETIC_SIDE=256")

@@ -46,3 +46,10 @@ add_dependencies(test_system_hardening hppm_cli)
 hppm_add_system_test(NAME test_ros2_system
   SOURCES test_ros2_system.cpp
   LIBS hppm::ros2_idl hppm::dds hppm::common)
+
+# Occupancy-grid maps in hppmd (grid work, domain ids 20-29).
+hppm_add_system_test(NAME test_grid_server
+  SOURCES test_grid_server.cpp
+  LIBS hppm::client hppm::common)
+target_compile_definitions(test_grid_server PRIVATE HPPM_CLI_PATH="$<TARGET_FILE:hppm_cli>")
+add_dependencies(test_grid_server hppm_cli)

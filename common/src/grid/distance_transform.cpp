@@ -135,6 +135,60 @@ HalfLatticeDistance::HalfLatticeDistance(std::uint32_t width, std::uint32_t heig
   }
 }
 
+std::vector<float> centreDistanceToCells(std::uint32_t width, std::uint32_t height,
+                                         const std::vector<std::uint8_t>& target) {
+  const int W = static_cast<int>(width), H = static_cast<int>(height);
+  // Column pass, in doubled units: G4 = (2 * gap)^2 with gap = |j - l| - 1/2 to the nearest
+  // target cell l of the column (0 in a target cell).
+  std::vector<std::uint32_t> g4(static_cast<std::size_t>(W) * H, kInf);
+  for (int i = 0; i < W; ++i) {
+    long long last = -1;
+    for (int j = 0; j < H; ++j) {
+      if (target[static_cast<std::size_t>(j) * W + i]) last = j;
+      if (last >= 0) {
+        const long long d = j == last ? 0 : 2 * (j - last) - 1;
+        g4[static_cast<std::size_t>(j) * W + i] =
+            static_cast<std::uint32_t>(std::min<long long>(d * d, HalfLatticeDistance::kCap));
+      }
+    }
+    last = -1;
+    for (int j = H - 1; j >= 0; --j) {
+      if (target[static_cast<std::size_t>(j) * W + i]) last = j;
+      if (last >= 0) {
+        const long long d = j == last ? 0 : 2 * (last - j) - 1;
+        auto& v = g4[static_cast<std::size_t>(j) * W + i];
+        v = std::min(
+            v, static_cast<std::uint32_t>(std::min<long long>(d * d, HalfLatticeDistance::kCap)));
+      }
+    }
+  }
+  // Row pass: sites at doubled positions 2k, queries at 2i - 1 and 2i + 1 (the square's
+  // near edge on either side); the cell's own column counts with gap 0.
+  std::vector<float> out(static_cast<std::size_t>(W) * H, std::numeric_limits<float>::infinity());
+  const int n = 2 * W + 1;
+  std::vector<std::uint32_t> f(static_cast<std::size_t>(n)), e(static_cast<std::size_t>(n));
+  std::vector<int> v;
+  std::vector<double> z;
+  for (int j = 0; j < H; ++j) {
+    std::fill(f.begin(), f.end(), kInf);
+    for (int k = 0; k < W; ++k)
+      f[static_cast<std::size_t>(2 * k + 1)] = g4[static_cast<std::size_t>(j) * W + k];
+    // Sites at 2k + 1 (cell k's centre in doubled units); queries at the centre +- 1.
+    envelope(f.data(), n, e.data(), v, z);
+    for (int i = 0; i < W; ++i) {
+      std::uint32_t best = g4[static_cast<std::size_t>(j) * W + i];
+      // Query 2i + 1 - 1 = 2i: parabolas of columns k < i give ((2i + 1 - 1) - (2k + 1))^2 =
+      // (2(i - k) - 1)^2, the doubled gap to square k; columns k >= i only overestimate.
+      best = std::min(best, e[static_cast<std::size_t>(2 * i)]);
+      best = std::min(best, e[static_cast<std::size_t>(2 * i + 2)]);
+      if (best != kInf)
+        out[static_cast<std::size_t>(j) * W + i] =
+            static_cast<float>(0.5 * std::sqrt(static_cast<double>(best)));
+    }
+  }
+  return out;
+}
+
 double HalfLatticeDistance::distance(int X, int Y) const {
   const std::uint32_t v = d2(X, Y);
   if (v == kInf) return std::numeric_limits<double>::infinity();

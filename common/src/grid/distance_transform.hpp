@@ -41,4 +41,11 @@ class HalfLatticeDistance {
   std::vector<std::uint32_t> d2_;
 };
 
+/// Exact distance (cells) from every cell centre to the union of the closed squares of the
+/// cells with `target[k] != 0` (row-major W x H), as a float per cell; +inf when there is no
+/// target. Separable: per column the nearest target row gives the gap |dj| - 1/2, per row the
+/// lower envelope of parabolas at the target columns evaluated half a cell to either side.
+std::vector<float> centreDistanceToCells(std::uint32_t width, std::uint32_t height,
+                                         const std::vector<std::uint8_t>& target);
+
 }  // namespace hppm::common::detail

@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <fstream>
 
+#include "grid/grid_png.hpp"
+
 namespace hppm::common {
 namespace {
 
@@ -120,6 +122,20 @@ std::string renderSvg(const Map& map, const std::vector<SvgQuery>& queries,
          fmt(f.py(map.bounds.max.y)) + "\" width=\"" + fmt(f.len(w)) + "\" height=\"" +
          fmt(f.len(h)) + "\" fill=\"#fcfcf7\" stroke=\"black\" stroke-width=\"2\"/>\n";
 
+  const bool grid = options.grid != nullptr && !options.grid->cells.empty();
+  if (grid) {
+    // The grid as one embedded image, pixel-exact over its extent.
+    const OccupancyGrid& g = *options.grid;
+    const std::string png = detail::encodeGridPng(g, options.grid_unknown);
+    if (!png.empty()) {
+      const Bounds e = g.extent();
+      out += "<image class=\"grid\" x=\"" + fmt(f.px(e.min.x)) + "\" y=\"" + fmt(f.py(e.max.y)) +
+             "\" width=\"" + fmt(f.len(e.width())) + "\" height=\"" + fmt(f.len(e.height())) +
+             "\" preserveAspectRatio=\"none\" style=\"image-rendering:pixelated\" "
+             "href=\"data:image/png;base64," +
+             detail::base64(png) + "\"/>\n";
+    }
+  }
   const double rr = map.robot_radius;
   if (rr > 0.0) {
     // Configuration space, lightly: grown circles and the shrunk bounds.
@@ -127,14 +143,17 @@ std::string renderSvg(const Map& map, const std::vector<SvgQuery>& queries,
            fmt(f.py(map.bounds.max.y - rr)) + "\" width=\"" + fmt(f.len(w - 2 * rr)) +
            "\" height=\"" + fmt(f.len(h - 2 * rr)) +
            "\" fill=\"none\" stroke=\"#999\" stroke-width=\"1\" stroke-dasharray=\"4 3\"/>\n";
-    out += "<g class=\"grown\" fill=\"#e4e4ee\" stroke=\"none\">\n";
+    out += grid ? "<g class=\"grown\" fill=\"#8080ff\" fill-opacity=\"0.18\" stroke=\"none\">\n"
+                : "<g class=\"grown\" fill=\"#e4e4ee\" stroke=\"none\">\n";
     for (const Circle& c : map.circles) {
       out += "<circle class=\"grown\" cx=\"" + fmt(f.px(c.x)) + "\" cy=\"" + fmt(f.py(c.y)) +
              "\" r=\"" + fmt(f.len(c.r + rr)) + "\"/>\n";
     }
     out += "</g>\n";
   }
-  out += "<g class=\"obstacles\" fill=\"#7a7a7a\" stroke=\"#555\" stroke-width=\"0.5\">\n";
+  out += grid ? "<g class=\"obstacles\" fill=\"#c04040\" fill-opacity=\"0.25\" stroke=\"#a02020\" "
+                "stroke-width=\"0.4\">\n"
+              : "<g class=\"obstacles\" fill=\"#7a7a7a\" stroke=\"#555\" stroke-width=\"0.5\">\n";
   for (const Circle& c : map.circles) {
     out += "<circle class=\"obstacle\" cx=\"" + fmt(f.px(c.x)) + "\" cy=\"" + fmt(f.py(c.y)) +
            "\" r=\"" + fmt(f.len(c.r)) + "\"/>\n";
@@ -222,6 +241,7 @@ std::string renderSvg(const Map& map, const std::vector<SvgQuery>& queries,
          fmt(ly) + "\" stroke=\"#ff8c00\" stroke-width=\"1.5\" stroke-dasharray=\"5 3\"/>\n";
   lx += 30;
   legendText("failed track (x = where it stopped)");
+  if (grid) legendText("grid: free white, occupied black, unknown grey; red: circles");
   if (rr > 0.0) legendText("light: circles grown by robot radius " + fmt(rr));
   out += "</g>\n";
   out += "</svg>\n";

@@ -66,19 +66,18 @@ common::Result<ConvertedMap> convertOccupancyGrid(const ros2::OccupancyGrid& msg
                                       {o.position.x, o.position.y}, msg.data, thresholds);
   if (!grid) return grid.status();
 
-  common::GridCoverOptions cover;
-  cover.unknown =
+  common::GridMapOptions options;
+  options.unknown =
       config.unknown == "free" ? common::UnknownPolicy::Free : common::UnknownPolicy::Obstacle;
-  cover.tolerance = config.cover_tolerance_m;
-  cover.robot_radius = config.robot_radius_m;
-  cover.name = config.map_id;
-  auto covered = common::coverGrid(grid.value(), cover);
-  if (!covered) return covered.status();
+  options.tolerance = config.cover_tolerance_m;
+  options.robot_radius = config.robot_radius_m;
+  options.name = config.map_id;
+  auto map = common::GridMap::build(std::move(grid).value(), options);
+  if (!map) return map.status();
 
   ConvertedMap out;
-  out.map = std::move(covered.value().map);
-  out.stats = covered.value().stats;
-  out.checker = std::make_shared<const common::GridChecker>(grid.value(), cover.unknown);
+  out.grid = std::move(map).value();
+  out.stats = out.grid->coverStats();
   return out;
 }
 

@@ -1,12 +1,13 @@
 #pragma once
 // Private: a nav_msgs/OccupancyGrid received on the map topic, checked and converted into an
-// hppm map (the grid -> circles cover of hppm::common) plus the exact grid-side checker that
-// judges every path planned on it. Pure (no DDS, no logging).
+// hppm grid map (common::GridMap: the grid -> circles cover, the exact grid-side checker that
+// judges every path planned on it, planning with common::planOnGrid). Pure (no DDS, no
+// logging).
 
 #include <memory>
 
-#include "hppm/common/grid_check.hpp"
 #include "hppm/common/grid_cover.hpp"
+#include "hppm/common/grid_map.hpp"
 #include "hppm/common/map.hpp"
 #include "hppm/common/status.hpp"
 #include "hppm/ros2/messages.hpp"
@@ -16,8 +17,9 @@ namespace hppm::server::ros2face {
 
 /// A converted map.
 struct ConvertedMap {
-  common::Map map;  ///< name = config.map_id, bounds = the grid's extent, robot radius
-  std::shared_ptr<const common::GridChecker> checker;  ///< the grid, for the path check
+  /// name = config.map_id, bounds = the grid's extent, circles, robot radius; the grid for
+  /// planning and the path check.
+  std::shared_ptr<const common::GridMap> grid;
   common::GridCoverStats stats;
 };
 
@@ -30,7 +32,8 @@ struct ConvertedMap {
 ///   naming the field;
 /// - cells: >= occupied_threshold occupied, <= free_threshold free, the rest and -1 unknown
 ///   (config.unknown says what unknown is); row 0 is the smallest y, no flip;
-/// - cover: common::coverGrid with config.cover_tolerance_m and config.robot_radius_m.
+/// - cover: common::GridMap::build (coverGrid) with config.cover_tolerance_m and
+///   config.robot_radius_m.
 /// @return the map, or the refusal (also InvalidOption from the cover for a tolerance below
 /// its minimum).
 common::Result<ConvertedMap> convertOccupancyGrid(const ros2::OccupancyGrid& msg,

@@ -171,7 +171,7 @@ struct Ros2Face::Impl {
       return;
     }
     const auto stats = converted.value().stats;
-    auto stored = host.storeMap(std::move(converted.value().map), converted.value().checker);
+    auto stored = host.storeMap(converted.value().grid);
     if (!stored) {
       count(&Counters::maps_refused);
       const std::string text =
@@ -236,7 +236,7 @@ struct Ros2Face::Impl {
     }
     // A moved goal keeps half a grid cell from the obstacles (what NavFn's cell centres
     // keep; a point on an obstacle's rim cannot be planned to robustly).
-    const double clearance = held.value().grid ? 0.5 * held.value().grid->resolution() : 0.0;
+    const double clearance = held.value().grid ? 0.5 * held.value().grid->grid().resolution : 0.0;
     auto q = checkPlanRequest(start, goal, tolerance, *held.value().map, rc.frame_id, clearance);
     if (!q) {
       fail(r, q.status(), true);
@@ -325,8 +325,8 @@ struct Ros2Face::Impl {
                              config.limits.max_path_points);
     auto held = host.findMap(rc.map_id, version);
     if (held && held.value().grid && rc.path_spacing_m > 0.0) {
-      const double radius = held.value().map->map().robot_radius;
-      if (Status st = held.value().grid->checkPath(positionsOf(p), radius); !st) {
+      const double radius = held.value().grid->robotRadius();
+      if (Status st = held.value().grid->checker().checkPath(positionsOf(p), radius); !st) {
         failures.warn(what + ": subdivided path failed the grid check (" + st.message() +
                       "); publishing its vertices only");
         p = toRosPath(path, goal_q, rc.frame_id, p.header.stamp, 0.0,

@@ -19,7 +19,7 @@
 #include <memory>
 #include <string>
 
-#include "hppm/common/grid_check.hpp"
+#include "hppm/common/grid_map.hpp"
 #include "hppm/common/plan_result.hpp"
 #include "hppm/common/planner.hpp"
 #include "hppm/common/status.hpp"
@@ -41,12 +41,11 @@ class Ros2Host {
   using Done = std::function<void(const PlanJob&, common::PlanResult&&)>;
   virtual ~Ros2Host() = default;
 
-  /// Stores `map` as a new version of map.name (the registry, and the hppm/map_registry
-  /// entry every hppm client sees), with `grid`, on which every path planned on that version
-  /// is checked too (MapVersion::grid). @return the stored version, or the registry's
-  /// refusal.
-  virtual common::Result<MapVersion> storeMap(common::Map map,
-                                              std::shared_ptr<const common::GridChecker> grid) = 0;
+  /// Stores the grid map as a new version of its name (the registry, and the
+  /// hppm/map_registry entry every hppm client sees): plans on that version go through
+  /// common::planOnGrid and every path is checked on the grid too (MapVersion::grid).
+  /// @return the stored version, or the registry's refusal.
+  virtual common::Result<MapVersion> storeMap(std::shared_ptr<const common::GridMap> grid) = 0;
   /// The held version of `id` (0 = newest). @return as MapRegistry::find.
   virtual common::Result<MapVersion> findMap(const std::string& id, std::uint32_t version) = 0;
   /// Admits and queues one request exactly as an hppm request: admission (map lookup,

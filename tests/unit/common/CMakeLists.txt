@@ -27,4 +27,5 @@ hppm_add_test(NAME test_grid LABEL unit
     test_grid_import.cpp
     test_grid_cover.cpp
     test_grid_check.cpp
+    test_grid_map.cpp
   LIBS hppm::common PNG::PNG)

@@ -3,7 +3,7 @@
 // judge of the circle cover.
 #include <gtest/gtest.h>
 
-#include "hppm/common/grid_check.hpp"
+#include "hppm/common/grid_map.hpp"
 #include "hppm/common/occupancy_grid.hpp"
 #include "hppm/common/task_executor.hpp"
 #include "hppm/server/job_runner.hpp"
@@ -31,25 +31,30 @@ common::Map circleMap(std::vector<common::Circle> circles) {
   return common::Map{std::string(1, 'g'), {{0.0, 0.0}, {10.0, 10.0}}, 0.2, std::move(circles)};
 }
 
+std::shared_ptr<const common::GridMap> gridMap() {
+  common::GridMapOptions o;
+  o.robot_radius = 0.2;
+  o.name = "g";
+  return common::GridMap::build(grid(), o).value();
+}
+
 TEST(GridOutputCheck, RegistryKeepsTheGridWithItsVersion) {
   MapRegistry reg(2, 8, 1000);
-  auto checker =
-      std::make_shared<const common::GridChecker>(grid(), common::UnknownPolicy::Obstacle);
-  ASSERT_TRUE(reg.add(circleMap({{5.5, 5.5, 0.8}}), 0, checker));
+  const auto g = gridMap();
+  ASSERT_TRUE(reg.addGrid(g));
   ASSERT_TRUE(reg.add(circleMap({{5.5, 5.5, 0.8}})));
-  EXPECT_EQ(reg.find("g", 1).value().grid, checker);
+  EXPECT_EQ(reg.find("g", 1).value().grid, g);
+  EXPECT_EQ(reg.find("g", 1).value().map.get(), &g->prepared());
   EXPECT_EQ(reg.find("g", 2).value().grid, nullptr);
   EXPECT_EQ(reg.find("g").value().grid, nullptr);
   EXPECT_EQ(reg.list().front().version, 2u);
 }
 
-TEST(GridOutputCheck, AnOkPathThroughABlockedCellIsInvalid) {
-  // A circle map that (wrongly) lacks the blocked cell: the circle check passes, the grid
-  // check must not.
+TEST(GridOutputCheck, AnOkPathThroughABlockedCellIsInternal) {
+  // A (buggy) backend answering a path through the blocked cell: the grid check must refuse
+  // it, whatever planned it, as a bug (internal), never returning the path.
   MapRegistry reg(2, 8, 1000);
-  auto checker =
-      std::make_shared<const common::GridChecker>(grid(), common::UnknownPolicy::Obstacle);
-  const auto held = reg.add(circleMap({{1.5, 8.5, 0.3}}), 0, checker);
+  const auto held = reg.addGrid(gridMap());
   ASSERT_TRUE(held);
   PlanJob job;
   job.map_id = "g";
@@ -66,7 +71,7 @@ TEST(GridOutputCheck, AnOkPathThroughABlockedCellIsInvalid) {
   });
   common::InlineExecutor exec;
   const auto r = runJob(straight, job, {}, exec, 100, nullptr);
-  EXPECT_EQ(r.status, StatusCode::InvalidPath);
+  EXPECT_EQ(r.status, StatusCode::Internal);
   EXPECT_NE(r.message.find("grid check"), std::string::npos) << r.message;
   EXPECT_TRUE(r.path.empty());
 

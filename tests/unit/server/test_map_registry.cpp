@@ -153,8 +153,16 @@ TEST(MapRegistry, ConcurrentUploadsAndLookups) {
 TEST(MapRegistry, PreloadsTheSampleMapsAndSkipsBadFiles) {
   MapRegistry reg(2, 100, 50000);
   const auto outcomes = preloadMaps(reg, std::string(HPPM_TEST_DATA_DIR) + "/maps");
-  ASSERT_EQ(outcomes.size(), 5u);
-  for (const auto& o : outcomes) EXPECT_TRUE(o.status) << o.file << ": " << o.status.toString();
+  std::size_t loaded = 0;
+  for (const auto& o : outcomes) {
+    EXPECT_TRUE(o.status) << o.file << ": " << o.status.toString();
+    // Every other file (queries, optima) is reported with the reason it was left alone.
+    if (!o.loaded()) {
+      EXPECT_NE(o.ignored.find("not a map file"), std::string::npos) << o.file;
+    }
+    loaded += o.loaded() ? 1 : 0;
+  }
+  EXPECT_EQ(loaded, 5u);
   EXPECT_TRUE(reg.find("paper-200-s1"));
   EXPECT_TRUE(reg.find("scale-20000-s1"));
 
@@ -172,12 +180,15 @@ TEST(MapRegistry, PreloadsTheSampleMapsAndSkipsBadFiles) {
   std::ofstream(dir / "ignored.json") << "{}";
   MapRegistry reg2(2, 100, 50000);
   const auto o2 = preloadMaps(reg2, dir.string());
-  ASSERT_EQ(o2.size(), 3u);
+  ASSERT_EQ(o2.size(), 4u);
   EXPECT_FALSE(o2[0].status);
   EXPECT_EQ(o2[0].status.code(), StatusCode::InvalidMap);
-  EXPECT_TRUE(o2[1].status) << o2[1].status.toString();
+  EXPECT_TRUE(o2[1].loaded()) << o2[1].status.toString();
   EXPECT_EQ(o2[2].status.code(), StatusCode::InvalidMap);  // a file's name is an id too
   EXPECT_EQ(o2[2].status.message(), "name: '..' path segment not allowed");
+  EXPECT_FALSE(o2[3].loaded());
+  EXPECT_TRUE(o2[3].status);
+  EXPECT_NE(o2[3].ignored.find("not a map file"), std::string::npos) << o2[3].ignored;
   EXPECT_EQ(reg2.size(), 1u);
   EXPECT_TRUE(reg2.find("good"));
   std::filesystem::remove_all(dir);

@@ -28,6 +28,8 @@ struct GridViolation {
 /// Immutable after construction; thread-safe to share.
 class GridChecker {
  public:
+  /// An empty checker: every point is outside (no grid).
+  GridChecker() = default;
   /// Keeps its own copy of the blocked cells (occupied, plus unknown under
   /// UnknownPolicy::Obstacle). Precondition: validateGrid(grid) is Ok.
   GridChecker(const OccupancyGrid& grid, UnknownPolicy policy);

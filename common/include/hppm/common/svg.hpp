@@ -1,6 +1,7 @@
 #pragma once
 /// @file svg.hpp
-/// SVG pictures of a map and what the planner did on it: bounds (walls), circles (and the
+/// SVG pictures of a map and what the planner did on it: optionally the occupancy grid it came
+/// from (underneath, as an embedded PNG), bounds (walls), circles (and the
 /// circles grown by the robot radius, lightly), start and goal of each query, each planned
 /// path in its own colour, and the failed partial tracks (PlanResult::failed_tracks) dashed
 /// and marked with a cross at their end. Pure text output; thread-safe.
@@ -10,6 +11,7 @@
 
 #include "hppm/common/geometry.hpp"
 #include "hppm/common/map.hpp"
+#include "hppm/common/occupancy_grid.hpp"
 #include "hppm/common/plan_result.hpp"
 #include "hppm/common/status.hpp"
 
@@ -31,6 +33,11 @@ struct SvgOptions {
   std::string title;
   /// Draw failed partial tracks.
   bool show_failed_tracks = true;
+  /// An occupancy grid drawn underneath everything (e.g. the grid the map was converted
+  /// from): free white, occupied black, unknown grey (lighter when `grid_unknown` is Free);
+  /// the circles are then drawn translucent so the grid shows through. Null = none.
+  const OccupancyGrid* grid = nullptr;
+  UnknownPolicy grid_unknown = UnknownPolicy::Obstacle;
 };
 
 /// Renders the map and the queries as a standalone SVG document (UTF-8 text).

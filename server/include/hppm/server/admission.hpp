@@ -11,7 +11,8 @@
 ///     strategy always comes from the request), then deadline_ms is capped to
 ///     config.limits.max_deadline_ms;
 ///  3. validateRequest on the map (invalid_request, invalid_option, start_not_free,
-///     goal_not_free), skipped for jobs without a map;
+///     goal_not_free), skipped for jobs without a map; for a map imported from an occupancy
+///     grid, validateGridRequest (start and goal free on the grid) instead;
 ///  4. the job's one deadline: `received` + deadline_ms (StopCondition::deadlineAfter).
 /// Busy (queue full) and shutting_down are the scheduler's and the server's answers.
 

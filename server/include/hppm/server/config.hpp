@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "hppm/common/occupancy_grid.hpp"
 #include "hppm/common/planner_options.hpp"
 #include "hppm/common/status.hpp"
 #include "hppm/server/ros2_config.hpp"
@@ -19,10 +20,21 @@ namespace hppm::server {
 /// Size and time limits applied to every request on receipt (each at most its wire bound in
 /// hppm/common/limits.hpp).
 struct RequestLimits {
-  std::uint32_t max_circles = 50000;       ///< circles in an uploaded map
+  /// Circles in a map (uploaded, preloaded, or converted from a grid). The wire bound: large
+  /// robot maps convert to tens of thousands of circles.
+  std::uint32_t max_circles = 200000;
   std::uint32_t max_path_points = 200000;  ///< points in a reply path (output check)
   std::uint32_t max_string_length = 128;   ///< map ids (bytes)
   double max_deadline_ms = 60000.0;        ///< a request's deadline is capped to this
+};
+
+/// How hppmd turns the occupancy-grid files of its map folder (`.yaml`/`.yml` map_server maps,
+/// `.map` MovingAI maps) into maps; a sidecar `<file>.hppm.json` overrides them per map
+/// (common/grid_sidecar.hpp, docs/formats/occupancy-grids.md).
+struct GridMapDefaults {
+  double robot_radius = 0.2;  ///< map units (metres for map_server maps, cells for MovingAI), >= 0
+  common::UnknownPolicy unknown = common::UnknownPolicy::Obstacle;
+  double tolerance = 0.0;  ///< cover tolerance, map units; 0 = half a cell
 };
 
 /// The whole daemon configuration. Defaults are the values of `config/hppmd.json`.
@@ -36,7 +48,8 @@ struct ServerConfig {
   /// Defaults for the option fields a request leaves 0 (the strategy always comes from the
   /// request). deadline_ms must be > 0: every job has a deadline.
   common::PlannerOptions planner{common::Strategy::Robust, 5000.0};
-  std::string map_dir;                     ///< *.map.json preloaded at start; empty = none
+  std::string map_dir;        ///< maps preloaded at start (*.map.json, grid files); empty = none
+  GridMapDefaults grid_maps;  ///< conversion of the grid files in map_dir
   std::uint32_t map_versions_kept = 2;     ///< newest versions kept per map id, [1, 100]
   std::uint32_t max_maps = 256;            ///< distinct map ids held, [1, 100000]
   std::string log_level = "info";          ///< trace|debug|info|warn|error|critical|off

@@ -28,11 +28,10 @@ class RateLimitedLog;
                                          std::uint32_t max_path_points);
 
 /// Runs `backend.plan()` for `job`, never throws. An escaped exception becomes Internal;
-/// a failed output check replaces the result by the check's status (path cleared); a non-Ok
-/// result always has an empty path. When the job's map came from an occupancy grid
-/// (job.grid), an Ok path must also pass the exact grid check (GridChecker::checkPath with the
-/// map's robot radius), else InvalidPath "grid check: ...": the grid judges the circle cover
-/// independently of the planner. `errors` (may be null) receives
+/// a failed output check replaces the result by the check's status (path cleared); on a map
+/// imported from an occupancy grid (job.grid) an Ok path must also pass the exact grid check
+/// (GridChecker::checkPath at the grid map's robot radius), else Internal; a non-Ok
+/// result always has an empty path. `errors` (may be null) receives
 /// one rate-limited line per failure, carrying the request id.
 common::PlanResult runJob(PlannerBackend& backend, const PlanJob& job,
                           const common::StopCondition& stop, common::TaskExecutor& executor,

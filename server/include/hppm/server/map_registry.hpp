@@ -12,10 +12,11 @@
 #include <string>
 #include <vector>
 
-#include "hppm/common/grid_check.hpp"
+#include "hppm/common/grid_map.hpp"
 #include "hppm/common/map.hpp"
 #include "hppm/common/planner.hpp"
 #include "hppm/common/status.hpp"
+#include "hppm/server/config.hpp"
 
 namespace hppm::server {
 
@@ -24,9 +25,10 @@ struct MapVersion {
   std::string id;
   std::uint32_t version = 0;
   std::shared_ptr<const common::PreparedMap> map;
-  /// The occupancy grid the map was converted from, when it was (a ROS 2 map): every path
-  /// planned on this version is also checked exactly on it (runJob). Null otherwise.
-  std::shared_ptr<const common::GridChecker> grid;
+  /// Set when the version was imported from an occupancy grid (hppmd --maps with .yaml/.map
+  /// files, the ROS 2 map topic): plans go through common::planOnGrid and every ok path is
+  /// checked exactly on this grid before it is returned. Null for circle maps.
+  std::shared_ptr<const common::GridMap> grid;
 };
 
 /// Thread-safe, versioned map store.
@@ -42,9 +44,14 @@ class MapRegistry {
   /// @return the stored version, or InvalidMap (validation, or a name that is not a valid
   /// map id: common::validateMapId), RequestTooLarge (name over 128 bytes, circles over the
   /// limit, or a new id beyond max_maps), MapVersionMismatch (version not
-  /// newer than the held ones). `grid` (may be null) is kept with the version (MapVersion).
-  common::Result<MapVersion> add(common::Map map, std::uint32_t version = 0,
-                                 std::shared_ptr<const common::GridChecker> grid = nullptr);
+  /// newer than the held ones).
+  common::Result<MapVersion> add(common::Map map, std::uint32_t version = 0);
+
+  /// Stores a map imported from an occupancy grid under `grid->prepared().map().name`: its
+  /// prepared circles are planned on and the grid is kept (MapVersion::grid). Versions,
+  /// limits and status codes as add(); the circle limit applies to the converted circles.
+  common::Result<MapVersion> addGrid(std::shared_ptr<const common::GridMap> grid,
+                                     std::uint32_t version = 0);
 
   /// Looks a map up. `version` 0 = the newest held.
   /// @return UnknownMap when the id is not held, MapVersionMismatch when the id is held but
@@ -63,11 +70,13 @@ class MapRegistry {
   const std::size_t versions_kept_;
   const std::size_t max_maps_;
   const std::uint32_t max_circles_;
-  mutable std::mutex mutex_;
   struct Held {
     std::shared_ptr<const common::PreparedMap> map;
-    std::shared_ptr<const common::GridChecker> grid;
+    std::shared_ptr<const common::GridMap> grid;
   };
+  common::Result<MapVersion> store(std::string id, Held held, std::uint32_t version);
+
+  mutable std::mutex mutex_;
   // id -> version -> map (std::map keeps versions ordered: rbegin() is the newest).
   std::map<std::string, std::map<std::uint32_t, Held>> maps_;
 };
@@ -75,12 +84,21 @@ class MapRegistry {
 /// Result of preloading one file.
 struct PreloadOutcome {
   std::string file;
-  common::Status status;  ///< Ok, or why the file was skipped
-  MapVersion map;         ///< set when Ok
+  common::Status status;  ///< Ok, or why the file could not be loaded
+  MapVersion map;         ///< set when loaded
+  /// Set for a file that is not a map by itself (an image, a sidecar, a scenario, anything
+  /// else): why it was left alone. status is Ok then and `map` empty.
+  std::string ignored;
+  bool loaded() const { return status.isOk() && ignored.empty(); }
 };
 
-/// Loads every `*.map.json` file of `dir` (sorted by file name) into `registry`; a bad file
-/// is reported and skipped, never fatal. @return one outcome per file.
-std::vector<PreloadOutcome> preloadMaps(MapRegistry& registry, const std::string& dir);
+/// Loads the maps of `dir` (sorted by file name) into `registry`: `*.map.json` circle maps,
+/// and occupancy grids (map_server `*.yaml`/`*.yml`, MovingAI `*.map`) converted with
+/// `grid_defaults` or the file's sidecar `<file>.hppm.json`; a grid map's id is the sidecar's
+/// "name" or the file name without its extension. A bad file is reported and skipped, never
+/// fatal; every other file gets an outcome saying why it was left alone. @return one outcome
+/// per file in the folder.
+std::vector<PreloadOutcome> preloadMaps(MapRegistry& registry, const std::string& dir,
+                                        const GridMapDefaults& grid_defaults = {});
 
 }  // namespace hppm::server

@@ -9,7 +9,7 @@
 #include <memory>
 #include <string>
 
-#include "hppm/common/grid_check.hpp"
+#include "hppm/common/grid_map.hpp"
 #include "hppm/common/planner.hpp"
 #include "hppm/server/request_id.hpp"
 
@@ -23,9 +23,9 @@ struct PlanJob {
   std::uint32_t map_version = 0;  ///< the version planned on (0 for fault-injected jobs)
   /// The prepared map; null only for jobs a backend serves without a map (fault injection).
   std::shared_ptr<const common::PreparedMap> map;
-  /// The grid the map was converted from (MapVersion::grid), or null: runJob checks every
-  /// Ok path on it too.
-  std::shared_ptr<const common::GridChecker> grid;
+  /// The occupancy grid the map was imported from (MapVersion::grid), or null: the job plans
+  /// with common::planOnGrid and runJob checks every ok path on the grid.
+  std::shared_ptr<const common::GridMap> grid;
   common::PlanRequest request;   ///< options completed: deadline_ms > 0, capped
   Clock::time_point received{};  ///< when the sample was taken (latency, deadline base)
   /// received + request.options.deadline_ms: the job's one deadline, fixed at admission;

@@ -29,7 +29,8 @@ class PlannerBackend {
                                   common::TaskExecutor& executor) = 0;
 };
 
-/// The real planner: common::plan() on the job's prepared map.
+/// The real planner: common::plan() on the job's prepared map, or common::planOnGrid() when
+/// the map was imported from an occupancy grid.
 class CorePlannerBackend final : public PlannerBackend {
  public:
   std::string_view name() const noexcept override { return "hppm"; }

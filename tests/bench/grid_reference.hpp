@@ -1,0 +1,54 @@
+#pragma once
+/// @file grid_reference.hpp
+/// The grid planner reference for real maps (bench_real_maps, test_real_maps): A* on the
+/// grid inflated by the robot radius, then any-angle shortening with the exact grid check.
+///
+/// - A cell is traversable when the exact distance from its centre to every blocked cell
+///   square and to the grid's edge is >= the robot radius (computed here by brute force,
+///   independently of the converter).
+/// - A* over traversable cells, 8-connected, a diagonal step only when both side cells are
+///   traversable (no corner cutting), octile heuristic, ties broken deterministically.
+/// - Start and goal connect to the traversable cells of their own 3 x 3 neighbourhood whose
+///   centres they see (grid-checked segment).
+/// - The polyline start -> cell centres -> goal is shortened greedily (from each kept vertex
+///   to the farthest later vertex a grid-checked segment reaches), repeated until it no
+///   longer changes.
+/// "Grid-solvable" in the benchmarks means: this reference finds a path.
+
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "hppm/common/geometry.hpp"
+#include "hppm/common/grid_check.hpp"
+#include "hppm/common/occupancy_grid.hpp"
+
+namespace hppm::bench {
+
+class GridReference {
+ public:
+  GridReference(const common::OccupancyGrid& grid, common::UnknownPolicy policy,
+                double robot_radius);
+
+  /// The shortened path, or nullopt when A* finds none.
+  std::optional<common::Polyline> plan(common::Vec2 start, common::Vec2 goal) const;
+
+  /// Traversable cell (centre clearance >= radius).
+  bool traversable(std::uint32_t col, std::uint32_t row) const {
+    return ok_[static_cast<std::size_t>(row) * w_ + col] != 0;
+  }
+  const common::GridChecker& checker() const { return checker_; }
+  double robotRadius() const { return r_; }
+
+ private:
+  common::Vec2 centre(std::uint32_t i, std::uint32_t j) const {
+    return {origin_.x + (i + 0.5) * res_, origin_.y + (j + 0.5) * res_};
+  }
+  std::uint32_t w_ = 0, h_ = 0;
+  double res_ = 1.0, r_ = 0.0;
+  common::Vec2 origin_;
+  std::vector<std::uint8_t> ok_;
+  common::GridChecker checker_;
+};
+
+}  // namespace hppm::bench
