@@ -79,20 +79,14 @@ common::PlanResult runJob(PlannerBackend& backend, const PlanJob& job,
   const common::Strategy strategy = job.request.options.strategy;
   try {
     if (failure.empty()) {
-      Status st = checkOutput(result, job.request, max_path_points);
-      // A map converted from an occupancy grid: the path must also keep the robot radius
-      // from every blocked cell, checked exactly on the grid (an independent judge of the
-      // circle cover).
-      if (st && job.grid && job.map && result.status == StatusCode::Ok) {
-        if (Status g = job.grid->checkPath(result.path, job.map->map().robot_radius); !g) {
-          st = {StatusCode::InvalidPath, "grid check: " + g.message()};
-        }
-      }
+      const Status st = checkOutput(result, job.request, max_path_points);
       if (!st) {
         failure = "output check failed: " + st.message();
         result = common::failedResult(st, strategy);
       } else if (job.grid && result.status == StatusCode::Ok) {
-        // An imported grid is the truth: the exact grid-side check, whatever the backend.
+        // A map converted from an occupancy grid: the path must also keep the robot radius
+        // from every blocked cell, checked exactly on the grid (an independent judge of the
+        // circle cover, whatever the backend). A failure is a bug: internal, no path.
         if (Status g = job.grid->checker().checkPath(result.path, job.grid->robotRadius()); !g) {
           failure = "ok path failed the exact check on the occupancy grid (a bug): " + g.message();
           result = common::failedResult({StatusCode::Internal, failure}, strategy);
