@@ -23,7 +23,9 @@ add_library(hppm_common STATIC
   # planner/: prepared map, the façade plan()
   src/planner/prepared_map.cpp
   src/planner/planner.cpp
-  # validation/: the final path check
+  # validation/: the final path check, with its own index (shares no code with numerics/
+  # or strategies/)
+  src/validation/disk_index.cpp
   src/validation/path_validator.cpp
   # grid/: occupancy grids (model, map_server YAML + PGM/PNG and MovingAI importers), the
   # grid -> circles cover, the exact grid-side path check

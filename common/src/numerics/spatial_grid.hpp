@@ -1,8 +1,10 @@
 #pragma once
-// The one spatial index over circles (private to hppm::common): exact point and segment
-// queries against closed disks, optionally grown by a clearance. PreparedMap builds one per
-// map (map frame, grown circles) that the path validator, PreparedMap::isFree and the
-// strategies share; ObstacleField builds one over its own circle set for its chord test.
+// The planner's spatial index over circles (private to hppm::common): point and segment
+// queries against closed disks (double precision, exact up to rounding), optionally grown by
+// a clearance. PreparedMap builds one per map (map frame, grown circles) that
+// validateRequest, PreparedMap::isFree and the strategies share; ObstacleField builds one
+// over its own circle set for its chord test. The final path check does not use it: it has
+// its own index (validation/disk_index.hpp).
 
 #include <cstddef>
 #include <cstdint>

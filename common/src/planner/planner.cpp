@@ -77,7 +77,8 @@ PlanResult plan(const PreparedMap& map, const PlanRequest& request, const StopCo
       res = dispatch(map, request, stop, executor);
     }
     if (res.status == StatusCode::Ok) {
-      // Never return an invalid path: independent validation of whatever the strategy made.
+      // Never return an invalid path: the independent final check (path_validator.hpp) of
+      // whatever the strategy made.
       if (Status v = validatePath(map, res.path, request.start, request.goal); !v) {
         res.failed_tracks.push_back({std::move(res.path), StatusCode::InvalidPath, v.message()});
         res.path.clear();

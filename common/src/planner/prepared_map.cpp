@@ -24,7 +24,8 @@ PreparedMapData::PreparedMapData(Map m, ConfigSpace s)
       origin(space.bounds.min),
       scale(longerSide(space.bounds)),
       strategy_clearance(tuning::kStrategyClearance * scale),
-      grid(space.circles, strategy_clearance) {
+      grid(space.circles, strategy_clearance),
+      validation(map) {
   norm_bounds = {toNormalised(space.bounds.min), toNormalised(space.bounds.max)};
   norm_circles.reserve(space.circles.size());
   for (const Circle& c : space.circles) {

@@ -1,6 +1,7 @@
 #pragma once
 // What PreparedMap::build computes once per map (private to hppm::common): configuration
-// space, the normalised frame, the map's circle index and the strategies' per-map cache.
+// space, the normalised frame, the map's circle index, the strategies' per-map cache and
+// the final path check's own index.
 // The core's own code reaches it through PreparedMapAccess: plan() unwraps the PreparedMap
 // once and hands the strategies this struct, so no strategy depends on the public façade.
 // Immutable after construction except the lazily filled cache, which is thread-safe
@@ -12,6 +13,7 @@
 #include "hppm/common/map.hpp"
 #include "hppm/common/prepared_map.hpp"
 #include "numerics/spatial_grid.hpp"
+#include "validation/disk_index.hpp"
 
 namespace hppm::common::detail {
 
@@ -45,6 +47,8 @@ struct PreparedMapData {
   std::shared_ptr<const CircleGrid> norm_grid;
   /// The robust strategy's free-space grids and base resolution, built on first use.
   std::unique_ptr<RoadmapCache> roadmaps;
+  /// The final path check's own index over `map` (validatePath), independent of `grid`.
+  DiskIndex validation;
 
   /// The strategies' view: space + grid + strategy_clearance.
   CircleIndex strategyIndex() const noexcept { return {space, grid, strategy_clearance}; }

@@ -29,7 +29,8 @@ LegOutcome runOne(const PreparedMapData& map, const CircleIndex& index, const Le
       traceLeg(map, {task.a, task.b, local, roi_n, task.repulsion_scale, task.max_steps, nullptr},
                options, stop);
   if (out.track.status == StatusCode::Ok) {
-    // Independent exact check against the WHOLE map (not only the local circles).
+    // Exact check against the WHOLE map (not only the local circles): the strategies'
+    // circle index with their clearance.
     out.exact = true;
     for (std::size_t k = 1; k < out.track.points.size() && out.exact; ++k) {
       out.exact = index.segmentFree(out.track.points[k - 1], out.track.points[k]);

@@ -1,13 +1,15 @@
-// Independent path validation (map-v1.md "valid path"). Shares no code with the tracker:
-// it works in the map frame on the grown circles, with exact segment-disk distances.
+// Independent path validation (map-v1.md "valid path"), see path_validator.hpp for what it
+// shares with the planner (only plain value types). In the map frame, on the circles grown
+// by the robot radius, through its own index (validation/disk_index.hpp).
 #include "hppm/common/path_validator.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 #include "hppm/common/prepared_map.hpp"
-#include "numerics/spatial_grid.hpp"
 #include "planner/prepared_map_data.hpp"
+#include "validation/disk_index.hpp"
 
 namespace hppm::common {
 namespace {
@@ -41,7 +43,8 @@ Status check(const Bounds& bounds, const Polyline& path, Vec2 start, Vec2 goal,
     if (!std::isfinite(p.x) || !std::isfinite(p.y)) {
       return invalid("vertex " + std::to_string(i) + " is not finite");
     }
-    if (!bounds.contains(p)) {
+    if (!(p.x >= bounds.min.x && p.x <= bounds.max.x && p.y >= bounds.min.y &&
+          p.y <= bounds.max.y)) {
       return invalid("vertex " + std::to_string(i) + " " + pointText(p) +
                      " lies outside the (shrunk) bounds");
     }
@@ -61,16 +64,12 @@ Status check(const Bounds& bounds, const Polyline& path, Vec2 start, Vec2 goal,
 
 }  // namespace
 
-double segmentPointDistanceSquared(Vec2 a, Vec2 b, Vec2 c) noexcept {
-  return detail::segmentDistanceSquared(a, b, c);
-}
-
 Status validatePath(const PreparedMap& map, const Polyline& path, Vec2 start, Vec2 goal) {
-  const detail::CircleGrid& grid = detail::PreparedMapAccess::data(map).grid;
+  const detail::DiskIndex& disks = detail::PreparedMapAccess::data(map).validation;
   return check(
-      map.space().bounds, path, start, goal,
-      [&](Vec2 a, Vec2 b) { return grid.firstHitBySegment(a, b); },
-      [&](Vec2 p) { return grid.firstContaining(p); });
+      disks.bounds(), path, start, goal,
+      [&](Vec2 a, Vec2 b) { return disks.firstDiskMeeting(a, b); },
+      [&](Vec2 p) { return disks.firstDiskContaining(p); });
 }
 
 Status validatePath(const ConfigSpace& space, const Polyline& path, Vec2 start, Vec2 goal) {
@@ -80,7 +79,7 @@ Status validatePath(const ConfigSpace& space, const Polyline& path, Vec2 start, 
       [&](Vec2 a, Vec2 b) -> std::ptrdiff_t {
         for (std::size_t i = 0; i < circles.size(); ++i) {
           const Circle& c = circles[i];
-          if (detail::segmentDistanceSquared(a, b, {c.x, c.y}) <= c.r * c.r) {
+          if (detail::segmentMeetsDisk(a, b, {c.x, c.y}, c.r)) {
             return static_cast<std::ptrdiff_t>(i);
           }
         }

@@ -124,7 +124,7 @@ TEST(Field, SegmentFreeMatchesBruteForce) {
     std::ptrdiff_t first = -1;
     for (std::size_t i = 0; i < circles.size(); ++i) {
       const Circle& c = circles[i];
-      if (segmentPointDistanceSquared(a, b, {c.x, c.y}) <= c.r * c.r) {
+      if (detail::segmentDistanceSquared(a, b, {c.x, c.y}) <= c.r * c.r) {
         first = static_cast<std::ptrdiff_t>(i);
         break;
       }
@@ -136,9 +136,9 @@ TEST(Field, SegmentFreeMatchesBruteForce) {
 
 TEST(Field, SegmentDistanceGrazing) {
   // Segment tangent to the unit circle: distance exactly r -> not free (closed disk).
-  EXPECT_DOUBLE_EQ(segmentPointDistanceSquared({-2, 1}, {2, 1}, {0, 0}), 1.0);
-  EXPECT_DOUBLE_EQ(segmentPointDistanceSquared({2, 0}, {3, 0}, {0, 0}), 4.0);  // endpoint
-  EXPECT_DOUBLE_EQ(segmentPointDistanceSquared({1, 1}, {1, 1}, {0, 0}), 2.0);  // degenerate
+  EXPECT_DOUBLE_EQ(detail::segmentDistanceSquared({-2, 1}, {2, 1}, {0, 0}), 1.0);
+  EXPECT_DOUBLE_EQ(detail::segmentDistanceSquared({2, 0}, {3, 0}, {0, 0}), 4.0);  // endpoint
+  EXPECT_DOUBLE_EQ(detail::segmentDistanceSquared({1, 1}, {1, 1}, {0, 0}), 2.0);  // degenerate
 }
 
 TEST(Repulsion, SignsFollowTheSideOfTheLine) {

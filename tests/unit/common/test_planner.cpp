@@ -4,11 +4,15 @@
 
 #include <chrono>
 #include <cmath>
+#include <random>
 #include <string>
 
 #include "hppm/common/map_io.hpp"
 #include "hppm/common/path_validator.hpp"
 #include "hppm/common/planner.hpp"
+#include "numerics/spatial_grid.hpp"
+#include "planner/prepared_map_data.hpp"
+#include "validation/disk_index.hpp"
 
 namespace hppm::common {
 namespace {
@@ -168,6 +172,100 @@ TEST(Validator, Cases) {
   // Wrong endpoints / too short.
   EXPECT_EQ(validatePath(*pm, {a, {0.9, 0.1000001}}, a, b).code(), StatusCode::InvalidPath);
   EXPECT_EQ(validatePath(*pm, {a}, a, a).code(), StatusCode::InvalidPath);
+}
+
+TEST(Validator, DiskTestEdgeCases) {
+  using detail::segmentMeetsDisk;
+  const Vec2 c{0.0, 0.0};
+  EXPECT_TRUE(segmentMeetsDisk({-2, 1}, {2, 1}, c, 1.0));  // tangent: closed disk
+  EXPECT_FALSE(segmentMeetsDisk({-2, 1.000001}, {2, 1.000001}, c, 1.0));
+  EXPECT_TRUE(segmentMeetsDisk({1, 0}, {3, 0}, c, 1.0));  // end point on the circle
+  EXPECT_FALSE(segmentMeetsDisk({1.000001, 0}, {3, 0}, c, 1.0));
+  EXPECT_TRUE(segmentMeetsDisk({-3, 0}, {3, 0}, c, 1.0));         // through, ends outside
+  EXPECT_TRUE(segmentMeetsDisk({-0.1, 0}, {0.1, 0}, c, 1.0));     // inside
+  EXPECT_TRUE(segmentMeetsDisk({0.5, 0.5}, {0.5, 0.5}, c, 1.0));  // a point
+  EXPECT_FALSE(segmentMeetsDisk({1, 1}, {1, 1}, c, 1.0));
+  // The line passes through the disk but the segment stops short of it.
+  EXPECT_FALSE(segmentMeetsDisk({1.5, 0}, {3, 0}, c, 1.0));
+  EXPECT_FALSE(segmentMeetsDisk({-3, 0}, {-1.5, 0}, c, 1.0));
+  // The foot of the perpendicular inside the segment, the line just clear of the disk.
+  // The foot of the perpendicular inside the segment, both end points outside the disk.
+  EXPECT_TRUE(segmentMeetsDisk({-2, 0.95}, {2, 0.95}, c, 1.0));
+  EXPECT_FALSE(segmentMeetsDisk({-2, 1.05}, {2, 1.05}, c, 1.0));
+}
+
+// The final check's own index and disk test answer like a brute-force scan written here
+// (growing the circles by the robot radius in the test), and like the tracker's distance
+// code wherever the two are not within rounding of the boundary.
+TEST(Validator, OwnIndexAgreesWithBruteForceAndWithTheTrackersDistanceCode) {
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  Map m;
+  m.name = "random";
+  m.bounds = {{-1.0, 2.0}, {3.0, 4.5}};
+  m.robot_radius = 0.01;
+  for (int i = 0; i < 400; ++i) {
+    m.circles.push_back({-1.2 + 4.4 * u(rng), 1.8 + 2.9 * u(rng), 0.005 + 0.06 * u(rng)});
+  }
+  auto pm = prepare(m);
+  const detail::DiskIndex& disks = detail::PreparedMapAccess::data(*pm).validation;
+  auto bruteSegment = [&](Vec2 a, Vec2 b) -> std::ptrdiff_t {
+    for (std::size_t i = 0; i < m.circles.size(); ++i) {
+      const Circle& c = m.circles[i];
+      if (detail::segmentMeetsDisk(a, b, {c.x, c.y}, c.r + m.robot_radius)) {
+        return static_cast<std::ptrdiff_t>(i);
+      }
+    }
+    return -1;
+  };
+  int hits = 0, compared = 0;
+  for (int k = 0; k < 6000; ++k) {
+    const Vec2 a{-1.0 + 4.0 * u(rng), 2.0 + 2.5 * u(rng)};
+    Vec2 b;
+    switch (k % 3) {
+      case 0:  // short, like tracker chords
+        b = {a.x + 0.01 * (u(rng) - 0.5), a.y + 0.01 * (u(rng) - 0.5)};
+        break;
+      case 1:  // anywhere, up to the whole diagonal
+        b = {-1.0 + 4.0 * u(rng), 2.0 + 2.5 * u(rng)};
+        break;
+      default:  // a point
+        b = a;
+    }
+    const std::ptrdiff_t first = bruteSegment(a, b);
+    ASSERT_EQ(disks.firstDiskMeeting(a, b), first) << k;
+    if (a == b) {
+      ASSERT_EQ(disks.firstDiskContaining(a), first) << k;
+    }
+    hits += first >= 0;
+    // The tracker's and strategies' distance code (numerics/spatial_grid.hpp), an
+    // independent formulation: the same verdict away from the boundary.
+    for (std::size_t i = 0; i < m.circles.size(); i += 7) {
+      const Circle& c = m.circles[i];
+      const double r = c.r + m.robot_radius;
+      const double d = std::sqrt(detail::segmentDistanceSquared(a, b, {c.x, c.y}));
+      if (std::abs(d - r) < 1e-12) continue;
+      ASSERT_EQ(detail::segmentMeetsDisk(a, b, {c.x, c.y}, r), d <= r) << k << " " << i;
+      ++compared;
+    }
+  }
+  EXPECT_GT(hits, 1000);  // both outcomes exercised
+  EXPECT_LT(hits, 5000);
+  EXPECT_GT(compared, 100000);
+  // A whole path: the same first failing segment and circle as the brute-force overload
+  // on the configuration space grown here.
+  ConfigSpace grown{{{m.bounds.min.x + 0.01, m.bounds.min.y + 0.01},
+                     {m.bounds.max.x - 0.01, m.bounds.max.y - 0.01}},
+                    {}};
+  for (const Circle& c : m.circles) grown.circles.push_back({c.x, c.y, c.r + m.robot_radius});
+  for (int k = 0; k < 200; ++k) {
+    Polyline path;
+    for (int v = 0; v < 6; ++v) path.push_back({-0.9 + 3.8 * u(rng), 2.1 + 2.3 * u(rng)});
+    const Status a = validatePath(*pm, path, path.front(), path.back());
+    const Status b = validatePath(grown, path, path.front(), path.back());
+    ASSERT_EQ(a.code(), b.code()) << k;
+    ASSERT_EQ(a.message(), b.message()) << k;
+  }
 }
 
 void expectValidOk(const PreparedMap& pm, const PlanRequest& req, const PlanResult& r) {

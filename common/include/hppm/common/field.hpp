@@ -76,7 +76,8 @@ class ObstacleField {
   FieldSample evaluate(Vec2 p) const noexcept { return evaluate(p.x, p.y); }
 
   /// True when the closed segment [a, b] stays strictly outside every circle of this field
-  /// (exact segment-disk distance through a uniform grid; walls are not considered).
+  /// (closed-disk segment distance through a uniform grid, double precision; walls are not
+  /// considered).
   bool segmentFree(Vec2 a, Vec2 b) const noexcept;
   /// True when p is strictly outside every circle and every wall's prohibited area.
   bool pointFree(Vec2 p) const noexcept { return !evaluate(p).blocked(); }
