@@ -76,6 +76,8 @@ int runImport(const std::string& file, const GridFlags& flags, const std::string
             << " per blocked cell)\n"
             << "  largest intrusion into free space " << fmt(st.max_intrusion) << " (tolerance "
             << fmt(st.tolerance) << ")\n"
+            << "  passages the robot fits through reopened by a lower tolerance "
+            << st.passages_tightened << " (still closed " << st.passages_still_closed << ")\n"
             << "  robot radius " << fmt(grid->robotRadius()) << "\n"
             << "  time " << fmt(st.time_ms) << " ms\n"
             << "wrote " << output << "\n";

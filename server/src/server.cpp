@@ -423,11 +423,12 @@ common::Result<std::unique_ptr<Server>> Server::create(const ServerConfig& confi
         const common::GridCoverStats& g = o.map.grid->coverStats();
         s.log->info(
             "preloaded map '{}' v{} from {}: occupancy grid {}x{} ({} blocked cells, unknown "
-            "= {}), {} circles, intrusion <= {:.4g}, robot radius {:.4g}, converted in "
-            "{:.0f} ms",
+            "= {}), {} circles, intrusion <= {:.4g}, robot radius {:.4g}, {} narrow passages "
+            "reopened ({} still closed), converted in {:.0f} ms",
             o.map.id, o.map.version, o.file, o.map.grid->grid().width, o.map.grid->grid().height,
             g.blocked_cells, common::unknownPolicyName(o.map.grid->unknownPolicy()), g.circles,
-            g.max_intrusion, o.map.grid->robotRadius(), g.time_ms);
+            g.max_intrusion, o.map.grid->robotRadius(), g.passages_tightened,
+            g.passages_still_closed, g.time_ms);
         s.publishEntry(o.map);
       } else if (o.loaded()) {
         s.log->info("preloaded map '{}' v{} ({} circles) from {}", o.map.id, o.map.version,

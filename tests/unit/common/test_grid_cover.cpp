@@ -40,10 +40,11 @@ OccupancyGrid gridFromText(const std::vector<std::string>& rows, double res = 1.
 }
 
 GridCover cover(const OccupancyGrid& g, double tol = 0.0,
-                UnknownPolicy policy = UnknownPolicy::Obstacle) {
+                UnknownPolicy policy = UnknownPolicy::Obstacle, double robot_radius = 0.0) {
   GridCoverOptions o;
   o.tolerance = tol;
   o.unknown = policy;
+  o.robot_radius = robot_radius;
   o.name = "t";
   auto c = coverGrid(g, o);
   EXPECT_TRUE(c) << c.status().toString();
@@ -60,7 +61,9 @@ void expectSound(const OccupancyGrid& g, const GridCover& c, UnknownPolicy polic
   EXPECT_LE(c.stats.max_intrusion, c.stats.tolerance * (1 + 1e-9)) << what;
   // The converter's own figure is the same bound (computed independently here).
   EXPECT_NEAR(c.stats.max_intrusion, intrusion, 1e-9 * g.resolution + 1e-12) << what;
-  EXPECT_TRUE(validateMap(c.map)) << what;
+  Map circles_only = c.map;  // a radius wider than the grid leaves no free space at all
+  circles_only.robot_radius = 0.0;
+  EXPECT_TRUE(validateMap(circles_only)) << what << ": " << validateMap(circles_only).toString();
   EXPECT_EQ(c.stats.circles, c.map.circles.size());
 }
 
@@ -229,6 +232,41 @@ TEST(GridCover, OneCellGapInADiagonalWallStaysOpen) {
   EXPECT_FALSE(GridChecker(closed, UnknownPolicy::Obstacle).segmentFree(g0, g1, 0.0));
 }
 
+TEST(GridCover, APassageTheRobotFitsThroughIsReopened) {
+  // Two rooms joined by a corridor one cell wide and five long; a robot of radius 0.4 cell
+  // fits (corridor for its centre: 0.2 cell), but circles reaching half a cell into the
+  // corridor from both walls close it. The repair lowers the tolerance there.
+  const auto g = gridFromText({"#################", "#.....#####.....#", "#.....#####.....#",
+                               "#...............#", "#.....#####.....#", "#.....#####.....#",
+                               "#################"});
+  GridCoverOptions o;
+  o.robot_radius = 0.4;
+  auto c = coverGrid(g, o);
+  ASSERT_TRUE(c);
+  expectSound(g, c.value(), UnknownPolicy::Obstacle);
+  EXPECT_GT(c.value().stats.passages_tightened, 0u);
+  EXPECT_EQ(c.value().stats.passages_still_closed, 0u);
+  // The corridor's centre line is free of the circles grown by the radius.
+  Map m = c.value().map;
+  auto prepared = PreparedMap::build(m);
+  ASSERT_TRUE(prepared) << prepared.status().toString();
+  for (double x = 6.5; x <= 10.5; x += 0.25) {
+    EXPECT_TRUE(prepared.value()->isFree({x, 3.5})) << "corridor closed at x = " << x;
+  }
+  const GridChecker checker(g, UnknownPolicy::Obstacle);
+  InlineExecutor exec;
+  PlannerOptions po;
+  po.deadline_ms = 20000;
+  const PlanResult r =
+      plan(*prepared.value(), {{3.0, 2.5}, {14.0, 4.5}, po}, StopCondition{}, exec);
+  ASSERT_EQ(r.status, StatusCode::Ok) << r.message;
+  EXPECT_TRUE(checker.checkPath(r.path, 0.4)) << checker.checkPath(r.path, 0.4).toString();
+  // A point robot fits with the uniform tolerance: nothing to reopen.
+  auto plain = coverGrid(g, {});
+  ASSERT_TRUE(plain);
+  EXPECT_EQ(plain.value().stats.passages_tightened, 0u);
+}
+
 int propertyCases() {
   const char* env = std::getenv("HPPM_GRID_PROPERTY_CASES");
   if (env == nullptr) return 30;
@@ -267,13 +305,15 @@ TEST(GridCoverProperty, RandomGridsAreCoveredExactlyAndTightly) {
     }
     const UnknownPolicy policy = rng() % 2 == 0 ? UnknownPolicy::Obstacle : UnknownPolicy::Free;
     const double tol_cells = std::uniform_real_distribution<double>(0.1, 1.5)(rng);
-    const auto c = cover(g, tol_cells * g.resolution, policy);
+    // The robot radius drives the passage repair (lowered tolerances, disks replaced).
+    const double rc = std::uniform_real_distribution<double>(0.0, 2.0)(rng);
+    const auto c = cover(g, tol_cells * g.resolution, policy, rc * g.resolution);
     const std::string what = "case " + std::to_string(k) + " (" + std::to_string(g.width) + "x" +
                              std::to_string(g.height) + ", tol " + std::to_string(tol_cells) + ")";
     expectSound(g, c, policy, what);
     // From (sqrt(2) - 1) / 2 cells on, one disk can cover a cell alone: never more circles
-    // than blocked cells then.
-    if (tol_cells >= 0.21) {
+    // than blocked cells then (unless the passage repair lowered the tolerance somewhere).
+    if (tol_cells >= 0.21 && c.stats.passages_tightened == 0) {
       EXPECT_LE(c.map.circles.size(), std::max<std::size_t>(1, c.stats.blocked_cells)) << what;
     }
     if (HasFailure()) return;

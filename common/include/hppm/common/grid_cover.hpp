@@ -11,6 +11,9 @@
 ///   (which bounds the distance of every point of the circle from the blocked cells).
 /// - Compact: large disks inside big obstacles and unknown regions, small ones along
 ///   boundaries (circles / blocked cells is reported).
+/// - Passages stay open: where the first cover closes a passage that the robot (of
+///   options.robot_radius) fits through on the grid, the tolerance is lowered locally (down to
+///   kMinCoverToleranceCells) and the cover redone there.
 /// Blocked = occupied, plus unknown under UnknownPolicy::Obstacle; the area outside the grid
 /// counts as blocked (circles may reach across the grid's border, which is the map's bounds).
 
@@ -55,6 +58,11 @@ struct GridCoverStats {
   /// Largest intrusion into free space over all circles, map units: max(0, r - distance from
   /// the centre to the nearest free cell square); <= tolerance.
   double max_intrusion = 0.0;
+  /// Passages the robot fits through (at the robot radius, cell-centre test) that the first
+  /// cover closed, and how many of them the repair could not reopen (the tolerance there went
+  /// down to the minimum). See grid_cover.cpp, repairPassages.
+  std::size_t passages_tightened = 0;
+  std::size_t passages_still_closed = 0;
   double time_ms = 0.0;  ///< wall time of the conversion
 };
 
