@@ -89,6 +89,44 @@ std::shared_ptr<const FreeSpaceGrid> RoadmapCache::grid(int cells_per_side) cons
   return slot.grid;
 }
 
+std::shared_ptr<const OverComponents> RoadmapCache::components(int cells_per_side) const {
+  const bool power_of_two = cells_per_side > 0 && (cells_per_side & (cells_per_side - 1)) == 0;
+  const int k = power_of_two ? std::countr_zero(static_cast<unsigned>(cells_per_side)) : -1;
+  if (k < 0 || k >= static_cast<int>(slots_.size())) {
+    return std::make_shared<const OverComponents>(*grid(cells_per_side));
+  }
+  Slot& slot = slots_[static_cast<std::size_t>(k)];
+  std::call_once(slot.components_once, [&] {
+    slot.components = std::make_shared<const OverComponents>(*grid(cells_per_side));
+  });
+  return slot.components;
+}
+
+void RoadmapCache::warm() const {
+  const int base = baseResolution();
+  for (const int level : {base / 2, base, base * 2}) {
+    if (level == base ||
+        (level >= tuning::kMinAlternativeCells && level <= tuning::kMaxAlternativeCells)) {
+      grid(level);
+    }
+  }
+  for (int level = base; level <= 2 * base && level <= tuning::kProofFirstCells; level *= 2) {
+    components(level);
+  }
+  if (base > tuning::kProofFirstCells) components(base);
+}
+
+std::size_t RoadmapCache::heapBytes() const {
+  std::size_t bytes = 0;
+  for (const Slot& slot : slots_) {
+    // Read without the once_flag: called after warm() on the building thread, or for
+    // statistics where a slot filled concurrently is simply not counted yet.
+    if (slot.grid) bytes += sizeof(FreeSpaceGrid) + slot.grid->heapBytes();
+    if (slot.components) bytes += sizeof(OverComponents) + slot.components->heapBytes();
+  }
+  return bytes;
+}
+
 int RoadmapCache::baseResolution() const {
   std::call_once(base_once_, [&] {
     const double L = std::max(space_.bounds.width(), space_.bounds.height());
@@ -111,6 +149,34 @@ int RoadmapCache::baseResolution() const {
     base_ = n;
   });
   return base_;
+}
+
+OverComponents::OverComponents(const FreeSpaceGrid& g) : label_(g.cells(), 0), size_(1, 0) {
+  const int nx = g.nx(), ny = g.ny();
+  std::vector<std::uint32_t> queue;
+  for (std::size_t start = 0; start < g.cells(); ++start) {
+    if (label_[start] != 0 || g.overBlocked(start)) continue;
+    const auto id = static_cast<std::uint32_t>(size_.size());
+    queue.clear();
+    queue.push_back(static_cast<std::uint32_t>(start));
+    label_[start] = id;
+    for (std::size_t head = 0; head < queue.size(); ++head) {
+      const std::uint32_t c = queue[head];
+      const int i = static_cast<int>(c % nx), j = static_cast<int>(c / nx);
+      auto visit = [&](int a, int b) {
+        if (a < 0 || b < 0 || a >= nx || b >= ny) return;
+        const std::size_t n = g.index(a, b);
+        if (label_[n] != 0 || g.overBlocked(n)) return;
+        label_[n] = id;
+        queue.push_back(static_cast<std::uint32_t>(n));
+      };
+      visit(i - 1, j);
+      visit(i + 1, j);
+      visit(i, j - 1);
+      visit(i, j + 1);
+    }
+    size_.push_back(static_cast<std::uint32_t>(queue.size()));
+  }
 }
 
 void FreeSpaceGrid::cellOf(Vec2 p, int& i, int& j) const {
@@ -154,37 +220,12 @@ std::string fmt(double v) {
   return s.str();
 }
 
-}  // namespace
-
-SeparationProof proveSeparated(const FreeSpaceGrid& grid, const ConfigSpace& space,
-                               const CircleIndex& index, Vec2 start, Vec2 goal) {
-  SeparationProof proof;
-  int si, sj, gi, gj;
-  grid.cellOf(start, si, sj);
-  grid.cellOf(goal, gi, gj);
-  const std::size_t s = grid.index(si, sj), g = grid.index(gi, gj);
-  if (grid.overBlocked(s) || grid.overBlocked(g)) return proof;  // cannot happen for free points
-  CellBits seen;
-  std::vector<std::uint32_t> queue;
-  const std::size_t from_start = floodOver(grid, s, seen, queue);
-  if (seen.test(g)) return proof;
-  proof.separated = true;
-
-  // Describe the smaller component: the frontier of blocked cells around it and the circles
-  // that cover them entirely are the chain that closes it off.
-  std::vector<std::uint32_t> comp = queue;
-  CellBits comp_seen = seen;
-  bool enclosed_is_goal = false;
-  {
-    CellBits seen_g;
-    std::vector<std::uint32_t> queue_g;
-    const std::size_t from_goal = floodOver(grid, g, seen_g, queue_g);
-    if (from_goal <= from_start) {
-      comp = std::move(queue_g);
-      comp_seen = std::move(seen_g);
-      enclosed_is_goal = true;
-    }
-  }
+/// The reason of a proved separation: the component `comp` (cells, the smaller one: the
+/// goal's when enclosed_is_goal) is closed off by the blocked cells around it; the circles that
+/// cover those cells entirely are the chain.
+std::string describeSeparation(const FreeSpaceGrid& grid, const ConfigSpace& space,
+                               const CircleIndex& index, Vec2 start, Vec2 goal,
+                               const std::vector<std::uint32_t>& comp, bool enclosed_is_goal) {
   const int nx = grid.nx(), ny = grid.ny();
   bool left = false, right = false, bottom = false, top = false;
   std::vector<std::uint32_t> ids;
@@ -246,7 +287,58 @@ SeparationProof proveSeparated(const FreeSpaceGrid& grid, const ConfigSpace& spa
     m << (sides.size() == 1 ? " side" : " sides");
   }
   m << " (proved on a " << nx << "x" << ny << " over-approximation of free space)";
-  proof.reason = m.str();
+  return m.str();
+}
+
+}  // namespace
+
+SeparationProof proveSeparated(const FreeSpaceGrid& grid, const ConfigSpace& space,
+                               const CircleIndex& index, Vec2 start, Vec2 goal) {
+  SeparationProof proof;
+  int si, sj, gi, gj;
+  grid.cellOf(start, si, sj);
+  grid.cellOf(goal, gi, gj);
+  const std::size_t s = grid.index(si, sj), g = grid.index(gi, gj);
+  if (grid.overBlocked(s) || grid.overBlocked(g)) return proof;  // cannot happen for free points
+  CellBits seen;
+  std::vector<std::uint32_t> queue;
+  const std::size_t from_start = floodOver(grid, s, seen, queue);
+  if (seen.test(g)) return proof;
+  proof.separated = true;
+  // Describe the smaller component.
+  std::vector<std::uint32_t> comp = std::move(queue);
+  bool enclosed_is_goal = false;
+  {
+    CellBits seen_g;
+    std::vector<std::uint32_t> queue_g;
+    const std::size_t from_goal = floodOver(grid, g, seen_g, queue_g);
+    if (from_goal <= from_start) {
+      comp = std::move(queue_g);
+      enclosed_is_goal = true;
+    }
+  }
+  proof.reason = describeSeparation(grid, space, index, start, goal, comp, enclosed_is_goal);
+  return proof;
+}
+
+SeparationProof proveSeparated(const FreeSpaceGrid& grid, const OverComponents& comps,
+                               const ConfigSpace& space, const CircleIndex& index, Vec2 start,
+                               Vec2 goal) {
+  SeparationProof proof;
+  int si, sj, gi, gj;
+  grid.cellOf(start, si, sj);
+  grid.cellOf(goal, gi, gj);
+  const std::uint32_t ls = comps.label(grid.index(si, sj)), lg = comps.label(grid.index(gi, gj));
+  if (ls == 0 || lg == 0 || ls == lg) return proof;  // blocked: cannot happen for free points
+  proof.separated = true;
+  const bool enclosed_is_goal = comps.size(lg) <= comps.size(ls);
+  const std::uint32_t want = enclosed_is_goal ? lg : ls;
+  std::vector<std::uint32_t> comp;
+  comp.reserve(comps.size(want));
+  for (std::size_t c = 0; c < grid.cells(); ++c) {
+    if (comps.label(c) == want) comp.push_back(static_cast<std::uint32_t>(c));
+  }
+  proof.reason = describeSeparation(grid, space, index, start, goal, comp, enclosed_is_goal);
   return proof;
 }
 

@@ -38,6 +38,7 @@ class CellBits {
   void set(std::size_t i) { words_[i >> 6] |= std::uint64_t{1} << (i & 63); }
   /// Sets bits [first, last] (inclusive).
   void setRange(std::size_t first, std::size_t last);
+  std::size_t heapBytes() const { return words_.capacity() * sizeof(std::uint64_t); }
 
  private:
   std::vector<std::uint64_t> words_;
@@ -65,6 +66,7 @@ class FreeSpaceGrid {
   }
   bool overBlocked(std::size_t c) const { return over_.test(c); }
   bool underFree(std::size_t c) const { return !under_.test(c); }
+  std::size_t heapBytes() const { return over_.heapBytes() + under_.heapBytes(); }
 
  private:
   Vec2 origin_;
@@ -72,6 +74,28 @@ class FreeSpaceGrid {
   int nx_ = 1, ny_ = 1;
   CellBits over_;   // set = entirely inside one grown circle
   CellBits under_;  // set = touched by a grown circle (+ clearance)
+};
+
+/// The 4-connected components of the over-approximation's unblocked cells, labelled once per
+/// map and resolution (RoadmapCache::components), so that the flood fill's no_path proof costs
+/// one comparison per query: two free points whose cells carry different labels lie in
+/// different free components (exactly what a flood fill from one of them would prove).
+class OverComponents {
+ public:
+  explicit OverComponents(const FreeSpaceGrid& grid);
+  /// Label of cell c: 0 for an over-blocked cell, 1, 2, ... for the components (numbered in
+  /// the order of their lowest cell index).
+  std::uint32_t label(std::size_t c) const { return label_[c]; }
+  /// Cells of component `label` (>= 1).
+  std::size_t size(std::uint32_t label) const { return size_[label]; }
+  std::size_t count() const { return size_.size() - 1; }
+  std::size_t heapBytes() const {
+    return label_.capacity() * sizeof(std::uint32_t) + size_.capacity() * sizeof(std::uint32_t);
+  }
+
+ private:
+  std::vector<std::uint32_t> label_;
+  std::vector<std::uint32_t> size_;  // size_[0] unused
 };
 
 /// The robust strategy's per-map cache, owned by the prepared map (PreparedMapData::roadmaps):
@@ -88,6 +112,14 @@ class RoadmapCache {
   /// The free-space grid at `cells_per_side`: powers of two up to 2^15 are built once and
   /// cached, other resolutions are built on every call.
   std::shared_ptr<const FreeSpaceGrid> grid(int cells_per_side) const;
+  /// The components of grid(cells_per_side) (a power of two up to 2^15; labelled once).
+  std::shared_ptr<const OverComponents> components(int cells_per_side) const;
+  /// Builds now what every query of the map uses (PreparedMap::build calls it, so its cost
+  /// is the map's, not the first query's): the grids of the first roadmap search and the
+  /// components of the resolutions the no_path proof runs at before any search.
+  void warm() const;
+  /// Heap held by the cached grids and components (bytes).
+  std::size_t heapBytes() const;
   /// The base roadmap resolution (cells per side): a power of two from kMinRoadmapCells up to
   /// kMaxRoadmapCells resolving the median grown radius (or, on sparse maps, the mean
   /// spacing) with about kCellsPerMedianRadius cells.
@@ -97,6 +129,8 @@ class RoadmapCache {
   struct Slot {
     std::once_flag once;
     std::shared_ptr<const FreeSpaceGrid> grid;
+    std::once_flag components_once;
+    std::shared_ptr<const OverComponents> components;
   };
   const ConfigSpace& space_;
   const double clearance_;
@@ -114,6 +148,12 @@ struct SeparationProof {
 /// Flood fill on the over-approximation. `separated` is true only when provable.
 SeparationProof proveSeparated(const FreeSpaceGrid& grid, const ConfigSpace& space,
                                const CircleIndex& index, Vec2 start, Vec2 goal);
+/// The same proof from the grid's precomputed components (`comps` of `grid`): one label
+/// comparison, plus a scan of the labels to describe the separating chain when separated.
+/// Same answer and message as the flood fill.
+SeparationProof proveSeparated(const FreeSpaceGrid& grid, const OverComponents& comps,
+                               const ConfigSpace& space, const CircleIndex& index, Vec2 start,
+                               Vec2 goal);
 
 /// A* on the under-approximation (8-connected, no corner cutting). The result runs from
 /// exactly `start` to exactly `goal` through cell centres; every segment is exactly free

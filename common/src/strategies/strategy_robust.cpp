@@ -1,13 +1,14 @@
 // Robust strategy ("beyond the paper: complete and honest").
 //
 // 1. The straight segment A -> B, checked exactly: when free it is the optimum.
-// 2. Free-space grids (strategy_grid.hpp). The over-approximation flood fill on the coarse
-//    grids first: if start and goal lie in different over-approximated components they
+// 2. Free-space grids (strategy_grid.hpp). The over-approximation's components first,
+//    labelled once per map at the base resolution (and twice it when coarse) by
+//    PreparedMap::build: if start and goal lie in different over-approximated components they
 //    provably lie in different free components -> NoPath naming the circles of the
-//    separating chain. Then the exact lattice A* (roadmap) at the base resolution and its
-//    neighbours, in parallel; each roadmap is shortened (shortcut + vertex relaxation, exact
-//    checks) into a corridor and the shortest corridor picks the homotopy class. When no
-//    lattice connects the points: flood fill again, refine the resolution, up to
+//    separating chain, at the cost of one label comparison. Then the exact lattice A* (roadmap) at
+//    the base resolution and its neighbours, in parallel; each roadmap is shortened (shortcut +
+//    vertex relaxation, exact checks) into a corridor and the shortest corridor picks the homotopy
+//    class. When no lattice connects the points: flood fill again, refine the resolution, up to
 //    kMaxRoadmapCells; still undecided -> Failed, saying so.
 // 3. Auxiliary points are roadmap vertices about one leg length apart (leg length from the
 //    obstacle density). Every leg is traced by HPPM on its local confined map, all legs in
@@ -70,11 +71,12 @@ class RoadmapSearch {
   // lower resolution). Then refinement.
   std::optional<Roadmap> run(TaskExecutor& executor) {
     const int base = map_.roadmaps->baseResolution();
-    bool base_proof_done = false;
+    // The components of these grids were labelled when the map was prepared
+    // (RoadmapCache::warm), so each proof is one label comparison.
     for (int level = base; level <= 2 * base && level <= tuning::kProofFirstCells; level *= 2) {
-      if (separated(*map_.roadmaps->grid(level))) return std::nullopt;
-      base_proof_done = true;
+      if (separatedByComponents(level)) return std::nullopt;
     }
+    if (base > tuning::kProofFirstCells && separatedByComponents(base)) return std::nullopt;
     std::vector<Roadmap> attempts;
     if (base / 2 >= tuning::kMinAlternativeCells) attempts.push_back({base / 2, {}, {}, {}});
     attempts.push_back({base, {}, {}, {}});
@@ -97,7 +99,6 @@ class RoadmapSearch {
                                          " cells per side");
       }
     }
-    if (!base_proof_done && separated(*map_.roadmaps->grid(base))) return std::nullopt;
     return refine(attempts.back().level * 2);
   }
 
@@ -155,7 +156,14 @@ class RoadmapSearch {
 
   // The flood fill's proof on `grid`; when it proves A and B apart, res is NoPath.
   bool separated(const FreeSpaceGrid& grid) {
-    SeparationProof proof = proveSeparated(grid, map_.space, index_, a_, b_);
+    return settle(proveSeparated(grid, map_.space, index_, a_, b_));
+  }
+  // The same proof from the map's labelled components at `level`.
+  bool separatedByComponents(int level) {
+    return settle(proveSeparated(*map_.roadmaps->grid(level), *map_.roadmaps->components(level),
+                                 map_.space, index_, a_, b_));
+  }
+  bool settle(SeparationProof proof) {
     if (!proof.separated) return false;
     res_.status = StatusCode::NoPath;
     res_.message = std::move(proof.reason);

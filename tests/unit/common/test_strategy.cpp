@@ -221,6 +221,49 @@ TEST(FreeSpaceGrid, OverApproximationNeverSeparatesConnectedPoints) {
   EXPECT_TRUE(proved);
 }
 
+// The per-map component labels give exactly the flood fill's proof (answer and message), and
+// PreparedMap::build labels the proof resolutions up front.
+TEST(FreeSpaceGrid, ComponentLabelsProveWhatTheFloodFillProves) {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  int separated = 0, connected = 0;
+  for (int map_k = 0; map_k < 12; ++map_k) {
+    ConfigSpace space{{{0.0, 0.0}, {1.0, 1.0}}, {}};
+    // Random circles plus a ring (an enclosed pocket) at a random place.
+    for (int k = 0; k < 60; ++k) space.circles.push_back({u(rng), u(rng), 0.01 + 0.05 * u(rng)});
+    const double cx = 0.3 + 0.4 * u(rng), cy = 0.3 + 0.4 * u(rng);
+    for (int k = 0; k < 30; ++k) {
+      const double t = 2.0 * std::numbers::pi * k / 30;
+      space.circles.push_back({cx + 0.15 * std::cos(t), cy + 0.15 * std::sin(t), 0.025});
+    }
+    CircleIndex index(space, 0.0);
+    for (int n : {16, 64, 256}) {
+      detail::FreeSpaceGrid g(space, n, 0.0);
+      const detail::OverComponents comps(g);
+      for (int q = 0; q < 40; ++q) {
+        Vec2 a{u(rng), u(rng)}, b{u(rng), u(rng)};
+        if (q % 4 == 0) b = {cx + 0.05 * (u(rng) - 0.5), cy + 0.05 * (u(rng) - 0.5)};
+        if (!index.pointFree(a) || !index.pointFree(b)) continue;
+        const auto flood = detail::proveSeparated(g, space, index, a, b);
+        const auto labels = detail::proveSeparated(g, comps, space, index, a, b);
+        ASSERT_EQ(flood.separated, labels.separated) << "map " << map_k << " level " << n;
+        EXPECT_EQ(flood.reason, labels.reason);
+        (flood.separated ? separated : connected)++;
+      }
+    }
+  }
+  EXPECT_GT(separated, 20);
+  EXPECT_GT(connected, 20);
+  // Built with the map: asking again returns the same labels.
+  const Family& f = family("enclosed-s1");
+  const detail::RoadmapCache& cache = *detail::PreparedMapAccess::data(*f.map).roadmaps;
+  const int base = cache.baseResolution();
+  const auto c1 = cache.components(base);
+  EXPECT_EQ(cache.components(base).get(), c1.get());
+  EXPECT_GE(c1->count(), 2u);  // the enclosed pockets
+  EXPECT_GT(cache.heapBytes(), c1->heapBytes());
+}
+
 // ------------------------------------------------------------------------------------
 // Every family: valid paths within a generous factor of the optimum (quality regression
 // guard, not a speed test).
