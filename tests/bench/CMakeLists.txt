@@ -122,6 +122,10 @@ if(HPPM_BUILD_TESTS)
   target_include_directories(test_bench_shortest_path PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(test_bench_shortest_path PRIVATE
     HPPM_TEST_MAPS_DIR="${HPPM_TEST_DATA_DIR}/maps")
+  # The grid reference of bench_real_maps against closed-form optima (grid).
+  hppm_add_test(NAME test_grid_reference LABEL unit
+    SOURCES test_grid_reference.cpp grid_reference.cpp LIBS hppm::common)
+  target_include_directories(test_grid_reference PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 endif()
 
 # --- bench_real_maps (GRID): the shared real maps end to end (conversion: circles, circles /

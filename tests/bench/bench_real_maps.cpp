@@ -63,8 +63,16 @@ struct Row {
   double build_ms = 0.0;    // GridMap::build CPU
   int queries = 0, solvable = 0, solved = 0, no_path_ok = 0, no_path_wrong = 0, failed = 0,
       invalid = 0;
-  std::vector<double> hppm_cpu_ms, hppm_wall_ms, ref_cpu_ms, ratios, scen_ratios;
+  double load_ms = 0.0;  // loadGridFile CPU (import: YAML + image, or .map)
+  int bent = 0;          // solvable queries whose start-goal segment is not grid-free
+  std::vector<double> hppm_cpu_ms, hppm_wall_ms, ref_cpu_ms, short_cpu_ms, ratios, bent_ratios,
+      old_bent_ratios, scen_ratios;
   std::map<std::string, int> failures;
+  struct Worst {
+    double ratio = 0.0, hppm = 0.0, ref = 0.0;
+    Vec2 start, goal;
+  };
+  std::vector<Worst> worst;  // the longest paths relative to the reference
 };
 
 std::map<std::string, Row>& rows() {
@@ -141,7 +149,9 @@ std::map<std::string, Loaded>& loaded() {
 }
 
 void BM_Convert(benchmark::State& state, MapSpec spec) {
+  const double l0 = hppm::bench::threadCpuSeconds();
   auto grid = loadGridFile(spec.file);
+  const double l1 = hppm::bench::threadCpuSeconds();
   if (!grid) {
     state.SkipWithError(grid.status().toString().c_str());
     return;
@@ -151,6 +161,7 @@ void BM_Convert(benchmark::State& state, MapSpec spec) {
   row.width = grid.value().width;
   row.height = grid.value().height;
   row.resolution = grid.value().resolution;
+  row.load_ms = 1e3 * (l1 - l0);
   GridCoverOptions co;
   co.robot_radius = spec.robot_radius;
   std::vector<double> convert_ms, build_ms;
@@ -254,15 +265,22 @@ void BM_Plan(benchmark::State& state, MapSpec spec) {
     row.hppm_cpu_ms.clear();
     row.hppm_wall_ms.clear();
     row.ref_cpu_ms.clear();
+    row.short_cpu_ms.clear();
+    row.bent = 0;
+    row.bent_ratios.clear();
+    row.old_bent_ratios.clear();
     row.ratios.clear();
     row.scen_ratios.clear();
     row.failures.clear();
+    row.worst.clear();
     double total = 0.0;
     for (std::size_t k = 0; k < l.queries.size(); ++k) {
       const Query& q = l.queries[k];
       const double r0 = hppm::bench::threadCpuSeconds();
       const auto ref = l.reference->plan(q.start, q.goal);
       const double r1 = hppm::bench::threadCpuSeconds();
+      const auto best = ref ? l.reference->shortest(q.start, q.goal) : std::nullopt;
+      const double r2 = hppm::bench::threadCpuSeconds();
       const auto w0 = std::chrono::steady_clock::now();
       const double h0 = hppm::bench::threadCpuSeconds();
       const StopCondition stop(StopCondition::deadlineAfter(w0, options.deadline_ms),
@@ -283,9 +301,22 @@ void BM_Plan(benchmark::State& state, MapSpec spec) {
       row.hppm_cpu_ms.push_back(1e3 * (h1 - h0));
       row.hppm_wall_ms.push_back(wall);
       row.ref_cpu_ms.push_back(1e3 * (r1 - r0));
-      if (r.status == StatusCode::Ok) {
+      row.short_cpu_ms.push_back(1e3 * (r2 - r1));
+      const bool is_bent = !l.map->checker().segmentFree(q.start, q.goal, spec.robot_radius);
+      row.bent += is_bent;
+      if (!best) ++row.invalid;  // shortest() must solve what plan() solves
+      if (r.status == StatusCode::Ok && best) {
         ++row.solved;
-        row.ratios.push_back(r.length / polylineLength(*ref));
+        const double ratio = r.length / polylineLength(*best);
+        row.ratios.push_back(ratio);
+        row.worst.push_back({ratio, r.length, polylineLength(*best), q.start, q.goal});
+        std::sort(row.worst.begin(), row.worst.end(),
+                  [](const Row::Worst& x, const Row::Worst& y) { return x.ratio > y.ratio; });
+        if (row.worst.size() > 3) row.worst.pop_back();
+        if (is_bent) {
+          row.bent_ratios.push_back(ratio);
+          row.old_bent_ratios.push_back(r.length / polylineLength(*ref));
+        }
         if (l.scenario_optimum[k] > 0) row.scen_ratios.push_back(r.length / l.scenario_optimum[k]);
       } else {
         if (r.status == StatusCode::NoPath) ++row.no_path_wrong;
@@ -301,6 +332,7 @@ void BM_Plan(benchmark::State& state, MapSpec spec) {
   state.counters["p95_ms"] = pct(row.hppm_cpu_ms, 0.95);
   state.counters["ref_median_ms"] = med(row.ref_cpu_ms);
   state.counters["len_ratio"] = med(row.ratios);
+  state.counters["len_ratio_bent"] = med(row.bent_ratios);
   if (row.invalid > 0) state.SkipWithError("an ok path failed the grid check");
 }
 
@@ -400,27 +432,46 @@ void printTable(const std::string& load_before) {
       "%s at end. Times: thread CPU time, one core.\n\n",
       cpuModel().c_str(), std::thread::hardware_concurrency(), HPPM_BENCH_BUILD_TYPE,
       load_before.c_str(), loadAverage().c_str());
+  std::printf("### Conversion (grid -> circles)\n\n");
   std::printf(
       "| map | cells | robot r | blocked | circles | circles/blocked | intrusion (cells) | "
-      "convert ms | queries (solvable) | success | no_path ok/wrong | hppm median ms | "
-      "hppm p95 ms | hppm median wall ms | ref median ms | ref p95 ms | len/ref median | "
-      "len/ref p95 | len/scen-opt median |\n");
-  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+      "import ms | convert ms | build ms |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
   for (const auto& [label, r] : rows()) {
-    const double res = r.resolution;
+    std::printf("| %s | %ux%u | %g | %zu | %zu | %.4f | %.3f | %.1f | %.1f | %.1f |\n",
+                label.c_str(), r.width, r.height, r.spec.robot_radius, r.cover.blocked_cells,
+                r.cover.circles,
+                r.cover.blocked_cells ? double(r.cover.circles) / r.cover.blocked_cells : 0.0,
+                r.cover.max_intrusion / r.resolution, r.load_ms, r.convert_ms, r.build_ms);
+  }
+  std::printf("\n### Planning (planOnGrid, robust strategy, one core)\n\n");
+  std::printf(
+      "| map | queries (solvable, bent) | success | no_path ok/wrong | hppm median ms | "
+      "hppm p95 ms | hppm median wall ms | A*+PS median ms | A*+PS p95 ms | len/ref median | "
+      "len/ref median (bent) | len/ref p95 (bent) | len/ref max | len/(A*+PS) median (bent) | "
+      "len/scen-opt median |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+  for (const auto& [label, r] : rows()) {
     std::string fails;
     for (const auto& [k, v] : r.failures) fails += " " + k + ":" + std::to_string(v);
+    const double max_ratio =
+        r.ratios.empty() ? 0.0 : *std::max_element(r.ratios.begin(), r.ratios.end());
     std::printf(
-        "| %s | %ux%u | %g | %zu | %zu | %.4f | %.3f | %.1f | %d (%d) | %d/%d (%.1f %%)%s | "
-        "%d/%d | %.3f | %.3f | %.3f | %.3f | %.3f | %.4f | %.4f | %s |\n",
-        label.c_str(), r.width, r.height, r.spec.robot_radius, r.cover.blocked_cells,
-        r.cover.circles,
-        r.cover.blocked_cells ? double(r.cover.circles) / r.cover.blocked_cells : 0.0,
-        r.cover.max_intrusion / res, r.convert_ms, r.queries, r.solvable, r.solved, r.solvable,
+        "| %s | %d (%d, %d) | %d/%d (%.1f %%)%s | %d/%d | %.3f | %.3f | %.3f | %.3f | %.3f | "
+        "%.4f | %.4f | %.4f | %.4f | %.4f | %s |\n",
+        label.c_str(), r.queries, r.solvable, r.bent, r.solved, r.solvable,
         r.solvable ? 100.0 * r.solved / r.solvable : 0.0, fails.c_str(), r.no_path_ok,
         r.no_path_wrong, med(r.hppm_cpu_ms), pct(r.hppm_cpu_ms, 0.95), med(r.hppm_wall_ms),
-        med(r.ref_cpu_ms), pct(r.ref_cpu_ms, 0.95), med(r.ratios), pct(r.ratios, 0.95),
+        med(r.ref_cpu_ms), pct(r.ref_cpu_ms, 0.95), med(r.ratios), med(r.bent_ratios),
+        pct(r.bent_ratios, 0.95), max_ratio, med(r.old_bent_ratios),
         r.scen_ratios.empty() ? "-" : std::to_string(med(r.scen_ratios)).c_str());
+  }
+  std::printf("\nLongest paths relative to the reference (start -> goal, hppm / ref length):\n\n");
+  for (const auto& [label, r] : rows()) {
+    for (const Row::Worst& w : r.worst) {
+      std::printf("- %s: (%.4f, %.4f) -> (%.4f, %.4f): %.4f / %.4f = %.4f\n", label.c_str(),
+                  w.start.x, w.start.y, w.goal.x, w.goal.y, w.hppm, w.ref, w.ratio);
+    }
   }
   const SyntheticResult& s = syntheticResult();
   if (s.side > 0) {
@@ -432,10 +483,15 @@ void printTable(const std::string& load_before) {
         s.wall_ms);
   }
   std::printf(
-      "\nsuccess = hppm ok / grid-solvable (the reference finds a path); no_path ok = "
-      "hppm no_path on queries the reference cannot solve, wrong = on solvable ones; "
-      "len/ref over queries both solve; len/scen-opt = hppm length / the MovingAI "
-      "scenario's octile optimum (any-angle paths come in below 1).\n");
+      "\nsuccess = hppm ok / grid-solvable (the reference finds a path); no_path ok = hppm "
+      "no_path on queries the reference cannot solve, wrong = on solvable ones; bent = solvable "
+      "queries whose straight start-goal segment is not grid-free (the others are straight "
+      "lines for both planners, ratio 1). ref = GridReference::shortest (A* + shortening and "
+      "Theta*, both pulled taut with the exact grid check, the shorter; within 5e-5 of "
+      "closed-form optima in test_grid_reference); A*+PS = GridReference::plan alone (A* on "
+      "the inflated grid + greedy any-angle shortening), the timed grid planner. Ratios over "
+      "queries both solve. len/scen-opt = hppm length / the MovingAI scenario's octile optimum "
+      "(any-angle paths come in below 1).\n");
 }
 
 }  // namespace

@@ -14,6 +14,14 @@
 ///   to the farthest later vertex a grid-checked segment reaches), repeated until it no
 ///   longer changes.
 /// "Grid-solvable" in the benchmarks means: this reference finds a path.
+///
+/// shortest() is the length reference of bench_real_maps: plan()'s path and a Theta* path (the
+/// same cells, any-angle edges through grid-checked sight lines), each pulled taut (vertices
+/// slid towards the chord of their neighbours as far as the exact grid check allows, segments
+/// split so the path can wrap round corners, redundant vertices dropped), the shorter of the
+/// two. Every path it returns passes the exact grid check, so its length is an upper bound on
+/// the true shortest path at the robot radius; test_grid_reference checks it against closed-form
+/// optima (tangents and arcs round a cell's grown square).
 
 #include <cstdint>
 #include <optional>
@@ -33,6 +41,15 @@ class GridReference {
   /// The shortened path, or nullopt when A* finds none.
   std::optional<common::Polyline> plan(common::Vec2 start, common::Vec2 goal) const;
 
+  /// The length reference (see the file comment): nullopt exactly when plan() finds none.
+  std::optional<common::Polyline> shortest(common::Vec2 start, common::Vec2 goal) const;
+
+  /// Theta* over the same cells (nullopt when plan() finds none), not pulled taut.
+  std::optional<common::Polyline> thetaStar(common::Vec2 start, common::Vec2 goal) const;
+
+  /// Pulls a grid-free path taut; the result is grid-free and no longer than the input.
+  common::Polyline taut(common::Polyline path) const;
+
   /// Traversable cell (centre clearance >= radius).
   bool traversable(std::uint32_t col, std::uint32_t row) const {
     return ok_[static_cast<std::size_t>(row) * w_ + col] != 0;
@@ -41,6 +58,7 @@ class GridReference {
   double robotRadius() const { return r_; }
 
  private:
+  std::vector<std::pair<std::size_t, double>> attach(common::Vec2 p) const;
   common::Vec2 centre(std::uint32_t i, std::uint32_t j) const {
     return {origin_.x + (i + 0.5) * res_, origin_.y + (j + 0.5) * res_};
   }
