@@ -46,6 +46,16 @@ std::uint32_t readUint(const json& v, const std::string& path, std::uint32_t lo,
   return static_cast<std::uint32_t>(s);
 }
 
+std::uint64_t readUint64(const json& v, const std::string& path, std::uint64_t lo,
+                         std::uint64_t hi) {
+  const std::string want =
+      "must be an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+  if (!v.is_number_unsigned()) fail(path, want, v);
+  const auto u = v.get<std::uint64_t>();
+  if (u < lo || u > hi) fail(path, want, v);
+  return u;
+}
+
 double readDouble(const json& v, const std::string& path, double lo, double hi,
                   bool lo_open = false) {
   std::ostringstream want;
@@ -219,6 +229,10 @@ common::Result<ServerConfig> parseConfig(const std::string& json_text,
         c.map_dir = resolve(base_dir, readString(v, key));
       } else if (key == "grid_maps") {
         parseGridMaps(v, c.grid_maps);
+      } else if (key == "map_store") {
+        c.map_store = resolve(base_dir, readString(v, key));
+      } else if (key == "map_store_max_bytes") {
+        c.map_store_max_bytes = readUint64(v, key, 1, UINT64_MAX);
       } else if (key == "map_versions_kept") {
         c.map_versions_kept = readUint(v, key, 1, 100);
       } else if (key == "max_maps") {
@@ -315,6 +329,11 @@ common::Result<CommandLine> parseCommandLine(const std::vector<std::string>& arg
       if (!v) return v.status();
       cli.has_maps = true;
       cli.map_dir = v.value();
+    } else if (a == "--map-store") {
+      auto v = value(a);
+      if (!v) return v.status();
+      cli.has_map_store = true;
+      cli.map_store = v.value();
     } else if (a == "--workers") {
       auto v = takeUint(1, 256);
       if (!v) return v.status();
@@ -351,6 +370,7 @@ common::Result<CommandLine> parseCommandLine(const std::vector<std::string>& arg
 common::Status applyCommandLine(const CommandLine& cli, ServerConfig& c) {
   if (cli.has_domain) c.domain_id = cli.domain_id;
   if (cli.has_maps) c.map_dir = cli.map_dir;
+  if (cli.has_map_store) c.map_store = cli.map_store;
   if (cli.has_workers) c.workers = cli.workers;
   if (cli.has_queue_capacity) c.queue_capacity = cli.queue_capacity;
   if (cli.has_log_level) c.log_level = cli.log_level;
@@ -370,7 +390,7 @@ common::Status applyCommandLine(const CommandLine& cli, ServerConfig& c) {
 std::string usageText() {
   return "usage: hppmd [--config FILE] [--domain N] [--maps DIR] [--workers N]\n"
          "             [--queue-capacity N] [--log-level L] [--server-id ID]\n"
-         "             [--fault-injection] [--ros2] [--help] [--version]\n"
+         "             [--map-store DIR] [--fault-injection] [--ros2] [--help] [--version]\n"
          "\n"
          "The HPPM path-planning daemon. Serves plan requests over DDS (Cyclone DDS; honours\n"
          "CYCLONEDDS_URI unless the config names dds_profile). Flags override the config file.\n"
@@ -378,6 +398,8 @@ std::string usageText() {
          "  --domain N         DDS domain id [0, 232]\n"
          "  --maps DIR         preload every map in DIR: *.map.json, map_server *.yaml,\n"
          "                     MovingAI *.map (grid_maps settings, sidecar FILE.hppm.json)\n"
+         "  --map-store DIR    keep uploaded maps in DIR (written before the ack, reloaded\n"
+         "                     at start; created when missing)\n"
          "  --workers N        worker threads [1, 256]\n"
          "  --queue-capacity N requests accepted but not started before replying busy\n"
          "  --log-level L      trace|debug|info|warn|error|critical|off\n"

@@ -306,7 +306,15 @@ StoreContents MapStore::load() {
       why = "over the store's bound of " + std::to_string(limits_.max_bytes) + " bytes";
     }
     if (!why.empty()) {
-      out.skipped.push_back({m.file, why, false});
+      // A version beyond versions_kept is superseded (a crash between storing its successor
+      // and evicting it leaves it behind): delete it, as put() would have.
+      bool removed = false;
+      if (it != held_.end() && it->second.size() >= limits_.versions_kept) {
+        std::error_code rm;
+        removed = fs::remove(m.file, rm) && !rm;
+        if (removed) (void)syncDir(dir_);
+      }
+      out.skipped.push_back({m.file, why, removed});
       continue;
     }
     held_[m.map.name][m.version] = size;

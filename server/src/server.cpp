@@ -8,8 +8,11 @@
 #include <chrono>
 #include <cstdio>
 #include <mutex>
+#include <optional>
 #include <string>
 
+#include "hppm/common/map.hpp"
+#include "hppm/common/map_id.hpp"
 #include "hppm/common/planner.hpp"
 #include "hppm/common/worker_pool.hpp"
 #include "hppm/dds/entities.hpp"
@@ -18,6 +21,7 @@
 #include "hppm/server/job_scheduler.hpp"
 #include "hppm/server/latency_stats.hpp"
 #include "hppm/server/map_registry.hpp"
+#include "hppm/server/map_store.hpp"
 #include "hppm/server/planner_backend.hpp"
 #include "hppm/server/rate_limiter.hpp"
 #include "ros2/ros2_face.hpp"
@@ -96,6 +100,7 @@ struct Server::Impl {
   dds::WaitSet waitset;
 
   MapRegistry registry;
+  std::optional<MapStore> store;  // config.map_store; written before every upload's ack
   DedupeWindow plan_dedupe;
   DedupeWindow upload_dedupe;
   LatencyStats latency;
@@ -266,13 +271,14 @@ struct Server::Impl {
       } else {
         const auto t0 = Clock::now();
         const std::size_t circles = in.msg.map.circles.size();
-        auto added = registry.add(std::move(in.msg.map), in.msg.version);
+        auto added = acceptMap(std::move(in.msg.map), in.msg.version);
         if (added) {
           ack.version = added.value().version;
           log->info(
-              "upload {} map '{}': stored as version {} ({} circles, prepared in "
+              "upload {} map '{}': stored as version {} ({} circles, prepared{} in "
               "{:.1f} ms)",
-              id.toString(), ack.map_id, ack.version, circles, msSince(t0));
+              id.toString(), ack.map_id, ack.version, circles, store ? " and written" : "",
+              msSince(t0));
           publishEntry(added.value());
         } else {
           ack.status = added.status();
@@ -284,6 +290,74 @@ struct Server::Impl {
         errors.error("upload " + id.toString() + ": ack write failed: " + st.toString());
       }
     }
+  }
+
+  /// Accepts an uploaded map: with a map store, the version is fixed first, the file is
+  /// written durably (MapStore::put: tmp, fsync, rename, folder fsync), and only then is the
+  /// map held and (by the caller) acknowledged; a map the registry then refuses has its file
+  /// removed again. Runs on the intake thread only, so version numbering is not raced.
+  common::Result<MapVersion> acceptMap(common::Map map, std::uint32_t version) {
+    if (!store) return registry.add(std::move(map), version);
+    // Refusals the registry would give, before anything is written.
+    if (!common::validateMapId(map.name, "name", StatusCode::InvalidMap) ||
+        map.circles.size() > registry.maxCircles() || !common::validateMap(map)) {
+      return registry.add(std::move(map), version);  // fails with the registry's message
+    }
+    auto held = registry.find(map.name, 0);
+    const std::uint32_t newest = held ? held.value().version : 0;
+    if (version == 0) {
+      if (newest == UINT32_MAX) return registry.add(std::move(map), version);
+      version = newest + 1;
+    } else if (version <= newest) {
+      return registry.add(std::move(map), version);  // MapVersionMismatch
+    }
+    if (Status st = store->put(map, version); !st) return st;
+    const std::string id = map.name;
+    auto added = registry.add(std::move(map), version);
+    if (!added) {
+      if (Status st = store->remove(id, version); !st) {
+        errors.error("map store: " + st.toString());
+      }
+    }
+    return added;
+  }
+
+  /// Reloads the map store into the registry (after the preloaded maps: a stored version of
+  /// a preloaded id that the preload already holds is skipped).
+  void reloadStore() {
+    const auto t0 = Clock::now();
+    StoreContents got = store->load();
+    for (const auto& k : got.skipped) {
+      log->warn("map store: file {} skipped: {}{}", k.file, k.reason,
+                k.removed ? " (deleted)" : "");
+    }
+    std::size_t loaded = 0;
+    for (auto& m : got.maps) {
+      const std::string id = m.map.name;
+      if (auto held = registry.find(id, m.version); held) {
+        const bool same = mapDigest(held.value().map->map()) == m.digest;
+        log->warn(
+            "map store: {} v{} from {} not loaded: the map folder already gives that "
+            "version ({})",
+            id, m.version, m.file, same ? "same content" : "different content, kept");
+        continue;
+      }
+      const std::size_t circles = m.map.circles.size();
+      auto added = registry.add(std::move(m.map), m.version);
+      if (!added) {
+        log->error("map store: {} v{} from {} not loaded: {}", id, m.version, m.file,
+                   added.status().toString());
+        continue;
+      }
+      ++loaded;
+      log->info("map store: reloaded map '{}' v{} ({} circles) from {}", id, m.version, circles,
+                m.file);
+    }
+    for (const auto& v : registry.list()) publishEntry(v);
+    log->info(
+        "map store {}: {} map versions reloaded, {} files skipped, {} bytes held, in "
+        "{:.0f} ms",
+        store->dir(), loaded, got.skipped.size(), store->bytes(), msSince(t0));
   }
 
   void publishEntry(const MapVersion& v) {
@@ -440,6 +514,16 @@ common::Result<std::unique_ptr<Server>> Server::create(const ServerConfig& confi
         s.log->error("map file {} skipped: {}", o.file, o.status.toString());
       }
     }
+  }
+  if (!config.map_store.empty()) {
+    MapStoreLimits limits;
+    limits.max_maps = config.max_maps;
+    limits.versions_kept = config.map_versions_kept;
+    limits.max_bytes = config.map_store_max_bytes;
+    auto opened = MapStore::open(config.map_store, limits);
+    if (!opened) return opened.status();
+    s.store.emplace(std::move(opened).value());
+    s.reloadStore();
   }
   return std::unique_ptr<Server>(new Server(std::move(impl)));
 }

@@ -51,6 +51,10 @@ struct ServerOptions {
   /// --maps DIR; the sample maps by default; empty = no map preloaded.
   std::string maps = std::string(HPPM_TEST_DATA_DIR) + "/maps";
   std::chrono::milliseconds ready_timeout{30000};
+  /// CYCLONEDDS_URI for the child; empty = file://HPPM_LOOPBACK_PROFILE. A value must still
+  /// be a loopback-only profile (e.g. the loopback profile plus a security fragment).
+  std::string dds_uri = {};
+  std::vector<std::string> env = {};  ///< extra "NAME=value" entries of the child's environment
 };
 
 /// Every DDS participant of a test binary that includes this header stays on loopback, also
@@ -95,7 +99,10 @@ class ServerProcess {
     for (char** e = environ; e && *e; ++e) {
       if (std::strncmp(*e, "CYCLONEDDS_URI=", 15) != 0) env_s.emplace_back(*e);
     }
-    env_s.push_back(std::string("CYCLONEDDS_URI=file://") + HPPM_LOOPBACK_PROFILE);
+    env_s.push_back(options_.dds_uri.empty()
+                        ? std::string("CYCLONEDDS_URI=file://") + HPPM_LOOPBACK_PROFILE
+                        : "CYCLONEDDS_URI=" + options_.dds_uri);
+    env_s.insert(env_s.end(), options_.env.begin(), options_.env.end());
     std::vector<char*> envp;
     for (auto& e : env_s) envp.push_back(e.data());
     envp.push_back(nullptr);

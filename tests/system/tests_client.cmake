@@ -10,3 +10,9 @@ hppm_add_system_test(NAME test_cli_remote
   LIBS hppm::common)
 target_compile_definitions(test_cli_remote PRIVATE HPPM_CLI_PATH="$<TARGET_FILE:hppm_cli>")
 add_dependencies(test_cli_remote hppm_cli)
+
+# Deployable service (issue 10, dist): persistence, several servers, client defences,
+# DDS Security. Domain ids 50-79.
+hppm_add_system_test(NAME test_system_dist
+  SOURCES test_dist_persistence.cpp
+  LIBS hppm::client hppm::dds hppm::common)

@@ -45,9 +45,12 @@ TEST(Config, ReadsEveryField) {
                 "wall_repulsion": 0.25, "initial_step": 0.01},
     "map_versions_kept": 4, "max_maps": 6, "log_level": "debug", "status_period_ms": 100,
     "shutdown_grace_ms": 0, "dedupe_window": 8, "max_clients_tracked": 9,
-    "fault_injection": true, "_comment": "ignored"})");
+    "fault_injection": true, "map_store": "/tmp/hppm-store", "map_store_max_bytes": 5000000000,
+    "_comment": "ignored"})");
   ASSERT_TRUE(r) << r.status().toString();
   const ServerConfig& c = r.value();
+  EXPECT_EQ(c.map_store, "/tmp/hppm-store");
+  EXPECT_EQ(c.map_store_max_bytes, 5000000000ull);
   EXPECT_EQ(c.domain_id, 7u);
   EXPECT_EQ(c.server_id, "s1");
   EXPECT_EQ(c.workers, 3u);
@@ -160,6 +163,18 @@ TEST(Config, CommandLineErrorsNameTheFlag) {
   auto lvl = parseCommandLine({"--log-level", "loud"});
   ASSERT_TRUE(lvl);
   EXPECT_EQ(applyCommandLine(lvl.value(), c).message().rfind("--log-level: must be one of", 0), 0u);
+}
+
+TEST(Config, MapStoreFlagAndBadBytes) {
+  auto cli = parseCommandLine({"--map-store", "/tmp/x-store"});
+  ASSERT_TRUE(cli) << cli.status().toString();
+  ServerConfig c;
+  ASSERT_TRUE(applyCommandLine(cli.value(), c));
+  EXPECT_EQ(c.map_store, "/tmp/x-store");
+  auto bad = parseConfig(R"({"map_store_max_bytes": 0})");
+  ASSERT_FALSE(bad);
+  EXPECT_NE(bad.status().message().find("map_store_max_bytes"), std::string::npos);
+  EXPECT_FALSE(parseConfig(R"({"map_store_max_bytes": -5})"));
 }
 
 }  // namespace

@@ -215,7 +215,14 @@ TEST_F(MapStoreTest, LoadKeepsTheNewestWithinSmallerBounds) {
   EXPECT_EQ(c.maps[0].version, 2u);
   EXPECT_EQ(c.maps[1].version, 3u);
   EXPECT_EQ(c.maps[2].map.name, "b");
-  EXPECT_EQ(c.skipped.size(), 2u);  // a v1 (versions), c (ids)
+  ASSERT_EQ(c.skipped.size(), 2u);  // a v1 (versions), c (ids)
+  // A superseded version is deleted (a crash between a put's rename and its eviction leaves
+  // one behind); a map over the id bound is kept on disk (a larger bound may come back).
+  for (const auto& k : c.skipped) {
+    const bool superseded = k.file == path("a", 1).string();
+    EXPECT_EQ(k.removed, superseded) << k.file;
+    EXPECT_EQ(fs::exists(k.file), !superseded) << k.file;
+  }
 }
 
 TEST_F(MapStoreTest, FileNamesAreSafeUniqueAndBounded) {

@@ -50,10 +50,15 @@ struct ServerConfig {
   common::PlannerOptions planner{common::Strategy::Robust, 5000.0};
   std::string map_dir;        ///< maps preloaded at start (*.map.json, grid files); empty = none
   GridMapDefaults grid_maps;  ///< conversion of the grid files in map_dir
-  std::uint32_t map_versions_kept = 2;     ///< newest versions kept per map id, [1, 100]
-  std::uint32_t max_maps = 256;            ///< distinct map ids held, [1, 100000]
-  std::string log_level = "info";          ///< trace|debug|info|warn|error|critical|off
-  std::uint32_t status_period_ms = 500;    ///< ServerStatus publish period, [50, 60000]
+  std::uint32_t map_versions_kept = 2;  ///< newest versions kept per map id, [1, 100]
+  /// Folder of the map store (server/map_store.hpp): every accepted upload is written there
+  /// before its ack and reloaded at start; empty = uploads live in memory only. Its bounds
+  /// are max_maps, map_versions_kept and map_store_max_bytes.
+  std::string map_store;
+  std::uint64_t map_store_max_bytes = 1ull << 30;  ///< total bytes of the store's files, >= 1
+  std::uint32_t max_maps = 256;                    ///< distinct map ids held, [1, 100000]
+  std::string log_level = "info";                  ///< trace|debug|info|warn|error|critical|off
+  std::uint32_t status_period_ms = 500;            ///< ServerStatus publish period, [50, 60000]
   std::uint32_t shutdown_grace_ms = 2000;  ///< on SIGTERM, time before in-flight work is cancelled
   std::uint32_t dedupe_window = 1024;      ///< remembered (client id, seq) pairs per client
   std::uint32_t max_clients_tracked = 1024;  ///< clients whose dedupe windows are kept (LRU)
@@ -86,6 +91,8 @@ struct CommandLine {
   std::uint32_t domain_id = 0;
   bool has_maps = false;
   std::string map_dir;
+  bool has_map_store = false;
+  std::string map_store;  ///< --map-store DIR
   bool has_workers = false;
   std::uint32_t workers = 0;
   bool has_queue_capacity = false;
@@ -98,7 +105,8 @@ struct CommandLine {
 };
 
 /// Parses `hppmd [--config FILE] [--domain N] [--maps DIR] [--workers N] [--queue-capacity N]
-/// [--log-level L] [--server-id ID] [--fault-injection] [--ros2] [--help] [--version]`.
+/// [--log-level L] [--server-id ID] [--map-store DIR] [--fault-injection] [--ros2] [--help]
+/// [--version]`.
 /// @return InvalidRequest naming the flag on an unknown flag or bad value.
 common::Result<CommandLine> parseCommandLine(const std::vector<std::string>& args);
 

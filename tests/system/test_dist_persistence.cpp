@@ -1,0 +1,255 @@
+// Persistence end to end (issue 10): hppmd --map-store keeps every acknowledged upload across
+// restarts and crashes. Domain ids 50-52.
+//
+// MapStoreCrash: an upload storm against hppmd, kill -9 at a random moment, restart on the
+// same store; after every restart each acknowledged (map id, version) is held with the
+// content that was acknowledged, everything held is a map that was sent (nothing torn or
+// half-written is loaded), and the log names no skipped map file other than leftover
+// temporary files. Rounds: HPPM_CRASH_ROUNDS (default 3); seed: HPPM_CRASH_SEED (default:
+// from the clock, printed).
+#include <gtest/gtest.h>
+#include <signal.h>
+
+#include <atomic>
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <random>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "hppm/client/client.hpp"
+#include "server_process.hpp"
+
+using namespace std::chrono_literals;
+using hppm::client::Client;
+using hppm::common::Map;
+using hppm::common::StatusCode;
+
+namespace {
+
+std::uint64_t envOr(const char* name, std::uint64_t fallback) {
+  const char* v = std::getenv(name);
+  if (v == nullptr || *v == '\0') return fallback;
+  return std::strtoull(v, nullptr, 10);
+}
+
+Client makeClient(std::uint32_t domain) {
+  hppm::client::ClientOptions o;
+  o.domain_id = domain;
+  o.default_timeout = 20s;
+  auto c = Client::create(o);
+  if (!c) {
+    ADD_FAILURE() << c.status().toString();
+    std::abort();
+  }
+  return std::move(c).value();
+}
+
+bool sameMap(const Map& a, const Map& b) {
+  if (a.bounds.min.x != b.bounds.min.x || a.bounds.min.y != b.bounds.min.y ||
+      a.bounds.max.x != b.bounds.max.x || a.bounds.max.y != b.bounds.max.y ||
+      a.robot_radius != b.robot_radius || a.circles.size() != b.circles.size()) {
+    return false;
+  }
+  for (std::size_t i = 0; i < a.circles.size(); ++i) {
+    if (a.circles[i].x != b.circles[i].x || a.circles[i].y != b.circles[i].y ||
+        a.circles[i].r != b.circles[i].r) {
+      return false;
+    }
+  }
+  return true;
+}
+
+Map randomMap(const std::string& id, std::mt19937_64& rng, int n = 0) {
+  Map m;
+  m.name = id;
+  m.bounds = {{0.0, 0.0}, {100.0, 100.0}};
+  m.robot_radius = 0.1;
+  std::uniform_int_distribution<int> count(200, 6000);
+  std::uniform_real_distribution<double> pos(1.0, 99.0), rad(0.05, 0.4);
+  if (n == 0) n = count(rng);
+  for (int i = 0; i < n; ++i) m.circles.push_back({pos(rng), pos(rng), rad(rng)});
+  return m;
+}
+
+std::vector<std::string> lines(const std::string& text, const std::string& with) {
+  std::vector<std::string> out;
+  std::size_t at = 0;
+  while (at < text.size()) {
+    std::size_t end = text.find('\n', at);
+    if (end == std::string::npos) end = text.size();
+    std::string line = text.substr(at, end - at);
+    if (line.find(with) != std::string::npos) out.push_back(line);
+    at = end + 1;
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST(MapStoreCrash, EveryAckedUploadSurvivesKillNine) {
+  const std::uint32_t domain = 50;
+  const auto rounds = envOr("HPPM_CRASH_ROUNDS", 3);
+  const auto seed = envOr(
+      "HPPM_CRASH_SEED",
+      static_cast<std::uint64_t>(std::chrono::steady_clock::now().time_since_epoch().count()));
+  std::printf("MapStoreCrash: %llu rounds, seed %llu (HPPM_CRASH_ROUNDS, HPPM_CRASH_SEED)\n",
+              static_cast<unsigned long long>(rounds), static_cast<unsigned long long>(seed));
+  std::mt19937_64 rng(seed);
+  const std::filesystem::path store = std::filesystem::path(HPPM_SYSTEST_LOG_DIR) /
+                                      ("map-store-crash-" + std::to_string(::getpid()));
+  std::filesystem::remove_all(store);
+  const std::vector<std::string> args = {"--map-store", store.string(), "--workers", "1"};
+
+  std::mutex mutex;
+  std::map<std::string, std::map<std::uint32_t, Map>> acked;  // id -> version -> content
+  std::map<std::string, std::vector<Map>> sent;               // id -> every content sent
+  std::size_t total_acked = 0;
+  std::size_t kills_mid_upload = 0;
+  std::size_t torn_writes_cleaned = 0;  // temporary files of writes cut by the kill
+  std::size_t superseded_cleaned = 0;   // evictions cut by the kill
+
+  for (std::uint64_t round = 0; round <= rounds; ++round) {
+    hppm::test::ServerProcess server({.domain = domain, .args = args, .maps = ""});
+    ASSERT_TRUE(server.start()) << server.error();
+    Client client = makeClient(domain);
+    ASSERT_TRUE(client.connect(20s)) << "round " << round;
+
+    // 1. Everything acknowledged so far is held, at its version and with its content.
+    const std::string log = server.log();
+    for (const auto& line : lines(log, "map store: file")) {
+      if (line.find("temporary file of an interrupted write") != std::string::npos) {
+        ++torn_writes_cleaned;
+        continue;
+      }
+      // Killed between storing a version and deleting the one it evicts: superseded.
+      if (line.find("older than the 2 newest versions kept (deleted)") != std::string::npos) {
+        ++superseded_cleaned;
+        continue;
+      }
+      ADD_FAILURE() << "round " << round
+                    << ": a map file other than a temporary one was skipped: " << line;
+    }
+    EXPECT_TRUE(lines(log, "not loaded").empty()) << log;
+    auto listed = client.listMaps(20s);
+    ASSERT_TRUE(listed) << listed.status().toString();
+    std::map<std::string, std::uint32_t> newest;
+    for (const auto& m : listed.value()) newest[m.id] = m.version;
+    for (const auto& [id, versions] : acked) {
+      const auto& [version, content] = *versions.rbegin();
+      ASSERT_TRUE(newest.count(id))
+          << "round " << round << ": acked map '" << id << "' v" << version << " lost";
+      EXPECT_GE(newest[id], version) << id;
+      // The acked version is still held (versions_kept 2; at most one unacked upload of an
+      // id can have been written after it: the storm waits for each ack).
+      hppm::client::PlanQuery q{id, version, {0.5, 0.5}, {99.5, 99.5}, {}};
+      q.options.deadline_ms = 50;
+      const auto r = client.plan(q, 20s);
+      EXPECT_NE(r.status, StatusCode::MapVersionMismatch)
+          << id << " v" << version << ": " << r.message;
+      EXPECT_NE(r.status, StatusCode::UnknownMap) << id << " v" << version << ": " << r.message;
+      auto got = client.getMap(id, 20s);
+      ASSERT_TRUE(got) << got.status().toString();
+      if (newest[id] == version) {
+        EXPECT_TRUE(sameMap(got.value(), content))
+            << "round " << round << ": '" << id << "' v" << version << " content differs";
+      } else {
+        bool known = false;
+        for (const auto& m : sent[id]) known = known || sameMap(got.value(), m);
+        EXPECT_TRUE(known) << "'" << id << "' v" << newest[id] << " is no map that was sent";
+      }
+    }
+    for (const auto& [id, v] : newest) {
+      EXPECT_TRUE(sent.count(id)) << "held map '" << id << "' was never uploaded";
+    }
+    if (round == rounds) {
+      EXPECT_EQ(server.stop(), 0) << server.log();
+      break;
+    }
+
+    // 2. Upload storm, then kill -9 at a random moment.
+    std::atomic<bool> stop{false};
+    std::atomic<bool> in_upload{false};
+    std::mt19937_64 storm_rng(rng());
+    std::thread storm([&] {
+      for (int k = 0; !stop.load(); ++k) {
+        const std::string id = "storm/m" + std::to_string(k % 9);
+        Map m = randomMap(id, storm_rng);
+        {
+          std::lock_guard lock(mutex);
+          sent[id].push_back(m);
+        }
+        in_upload = true;
+        auto v = client.uploadMap(m, 3s);
+        in_upload = false;
+        if (!v) break;  // the server is gone
+        std::lock_guard lock(mutex);
+        acked[id][v.value()] = m;
+        ++total_acked;
+      }
+    });
+    std::uniform_int_distribution<int> delay_ms(150, 1200);
+    std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms(rng)));
+    if (in_upload.load()) ++kills_mid_upload;
+    server.signal(SIGKILL);
+    EXPECT_EQ(server.wait(10s), hppm::test::kKilledBySignalBase + SIGKILL);
+    stop = true;
+    storm.join();
+  }
+  std::printf(
+      "MapStoreCrash: %zu uploads acknowledged over %llu kills (%zu during an upload, %zu "
+      "interrupted writes and %zu interrupted evictions cleaned up at restart)\n",
+      total_acked, static_cast<unsigned long long>(rounds), kills_mid_upload, torn_writes_cleaned,
+      superseded_cleaned);
+  EXPECT_GT(total_acked, 0u);
+  std::filesystem::remove_all(store);
+}
+
+// The store's bound gives a clear status, and nothing over it is written or held.
+TEST(MapStoreCrash, FullStoreRefusesUploadWithClearStatus) {
+  const std::uint32_t domain = 51;
+  const std::filesystem::path store = std::filesystem::path(HPPM_SYSTEST_LOG_DIR) /
+                                      ("map-store-full-" + std::to_string(::getpid()));
+  std::filesystem::remove_all(store);
+  const std::filesystem::path cfg = store.string() + ".json";
+  {
+    std::ofstream out(cfg);
+    out << R"({"map_store": ")" << store.string() << R"(", "map_store_max_bytes": 200000})";
+  }
+  hppm::test::ServerProcess server({.domain = domain, .config = cfg.string(), .maps = ""});
+  ASSERT_TRUE(server.start()) << server.error();
+  Client client = makeClient(domain);
+  ASSERT_TRUE(client.connect(20s));
+  std::mt19937_64 rng(7);
+  Map small = randomMap("full/a", rng, 100);
+  auto v1 = client.uploadMap(small, 10s);
+  ASSERT_TRUE(v1) << v1.status().toString();
+  Map big = randomMap("full/b", rng, 5000);  // ~5000 * 3 numbers: over 200000 bytes
+  auto v2 = client.uploadMap(big, 10s);
+  ASSERT_FALSE(v2);
+  EXPECT_EQ(v2.status().code(), StatusCode::RequestTooLarge);
+  EXPECT_NE(v2.status().message().find("map store full"), std::string::npos)
+      << v2.status().message();
+  auto listed = client.listMaps(10s);
+  ASSERT_TRUE(listed);
+  ASSERT_EQ(listed.value().size(), 1u);
+  EXPECT_EQ(listed.value()[0].id, "full/a");
+  EXPECT_EQ(server.stop(), 0);
+  // Restart: the accepted one is back, the refused one never existed.
+  hppm::test::ServerProcess again({.domain = domain, .config = cfg.string(), .maps = ""});
+  ASSERT_TRUE(again.start()) << again.error();
+  Client c2 = makeClient(domain);
+  ASSERT_TRUE(c2.connect(20s));
+  auto back = c2.getMap("full/a", 10s);
+  ASSERT_TRUE(back) << back.status().toString();
+  EXPECT_TRUE(sameMap(back.value(), small));
+  EXPECT_EQ(c2.getMap("full/b", 3s).status().code(), StatusCode::UnknownMap);
+  EXPECT_EQ(again.stop(), 0);
+  std::filesystem::remove_all(store);
+  std::filesystem::remove(cfg);
+}
