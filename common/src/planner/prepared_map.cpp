@@ -34,7 +34,7 @@ PreparedMapData::PreparedMapData(Map m, ConfigSpace s)
   }
   if (!norm_circles.empty()) norm_grid = std::make_shared<const CircleGrid>(norm_circles);
   roadmaps = std::make_unique<RoadmapCache>(space, strategy_clearance);
-  roadmaps->warm();
+  roadmaps->warm(strategyIndex());
 }
 
 PreparedMapData::~PreparedMapData() = default;

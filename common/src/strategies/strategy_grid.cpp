@@ -102,18 +102,30 @@ std::shared_ptr<const OverComponents> RoadmapCache::components(int cells_per_sid
   return slot.components;
 }
 
-void RoadmapCache::warm() const {
+void RoadmapCache::warm(const CircleIndex& index) const {
   const int base = baseResolution();
   for (const int level : {base / 2, base, base * 2}) {
     if (level == base ||
         (level >= tuning::kMinAlternativeCells && level <= tuning::kMaxAlternativeCells)) {
-      grid(level);
+      const auto g = grid(level);
+      const auto k = static_cast<std::size_t>(std::countr_zero(static_cast<unsigned>(level)));
+      if (k < slots_.size() && !slots_[k].edges) {
+        slots_[k].edges = std::make_unique<const LatticeEdges>(*g, index);
+      }
     }
   }
   for (int level = base; level <= 2 * base && level <= tuning::kProofFirstCells; level *= 2) {
     components(level);
   }
   if (base > tuning::kProofFirstCells) components(base);
+}
+
+const LatticeEdges* RoadmapCache::edges(int cells_per_side) const {
+  const bool power_of_two = cells_per_side > 0 && (cells_per_side & (cells_per_side - 1)) == 0;
+  if (!power_of_two) return nullptr;
+  const int k = std::countr_zero(static_cast<unsigned>(cells_per_side));
+  if (k >= static_cast<int>(slots_.size())) return nullptr;
+  return slots_[static_cast<std::size_t>(k)].edges.get();
 }
 
 std::size_t RoadmapCache::heapBytes() const {
@@ -123,6 +135,7 @@ std::size_t RoadmapCache::heapBytes() const {
     // statistics where a slot filled concurrently is simply not counted yet.
     if (slot.grid) bytes += sizeof(FreeSpaceGrid) + slot.grid->heapBytes();
     if (slot.components) bytes += sizeof(OverComponents) + slot.components->heapBytes();
+    if (slot.edges) bytes += sizeof(LatticeEdges) + slot.edges->heapBytes();
   }
   return bytes;
 }
@@ -347,35 +360,50 @@ namespace {
 /// Per-query node states of the lattice: whether a cell centre is an exactly free point.
 enum : std::uint8_t { kUnknown = 0, kFreeNode = 1, kBlockedNode = 2 };
 
+/// 16-neighbourhood: 8 king moves and 8 knight moves (metric error <= 2.7 % instead of the
+/// 8 % of an 8-neighbourhood, which matters for picking the right homotopy class).
+constexpr int kMoves[16][2] = {{1, 0},   {-1, 0},  {0, 1},  {0, -1}, {1, 1},  {1, -1},
+                               {-1, 1},  {-1, -1}, {2, 1},  {1, 2},  {-1, 2}, {-2, 1},
+                               {-2, -1}, {-1, -2}, {1, -2}, {2, -1}};
+/// kMoves[kOpposite[k]] == -kMoves[k].
+constexpr int kOpposite[16] = {1, 0, 3, 2, 7, 6, 5, 4, 12, 13, 14, 15, 8, 9, 10, 11};
+
+/// Whether the cell centre (i, j) is an exactly free point.
+bool centreFree(const FreeSpaceGrid& g, const CircleIndex& index, int i, int j) {
+  return g.underFree(g.index(i, j)) || index.pointFree(g.centre(i, j));
+}
+
+/// The segment between two cell centres lies in the box of cells spanned by the two; when
+/// every cell of that box is entirely free the edge is free without further work. Otherwise
+/// it is checked exactly, which lets the lattice thread gaps narrower than a cell. (Both
+/// nodes must be free; not checked here.)
+bool segmentBetweenCentresFree(const FreeSpaceGrid& g, const CircleIndex& index, int i, int j,
+                               int a, int b) {
+  for (int y = std::min(j, b); y <= std::max(j, b); ++y) {
+    for (int x = std::min(i, a); x <= std::max(i, a); ++x) {
+      if (!g.underFree(g.index(x, y))) return index.segmentFree(g.centre(i, j), g.centre(a, b));
+    }
+  }
+  return true;
+}
+
 struct Lattice {
   const FreeSpaceGrid& g;
   const CircleIndex& index;
-  std::vector<std::uint8_t> node;  // kUnknown / kFreeNode / kBlockedNode
+  const LatticeEdges* pre;         // decided in advance, or null
+  std::vector<std::uint8_t> node;  // kUnknown / kFreeNode / kBlockedNode (pre == null)
 
   bool nodeFree(int i, int j) {
     const std::size_t c = g.index(i, j);
-    if (node[c] == kUnknown) {
-      node[c] = (g.underFree(c) || index.pointFree(g.centre(i, j))) ? kFreeNode : kBlockedNode;
-    }
+    if (pre != nullptr) return pre->nodeFree(c);
+    if (node[c] == kUnknown) node[c] = centreFree(g, index, i, j) ? kFreeNode : kBlockedNode;
     return node[c] == kFreeNode;
   }
-  /// Lattice edge (i, j) -> (i + di, j + dj). The segment between two cell centres lies in
-  /// the box of cells spanned by the two; when every cell of that box is entirely free the
-  /// edge is free without further work. Otherwise it is checked exactly, which lets the
-  /// lattice thread gaps narrower than a cell.
-  bool edgeFree(int i, int j, int di, int dj) {
-    const int a = i + di, b = j + dj;
-    if (!nodeFree(a, b)) return false;
-    bool box_free = true;
-    for (int y = std::min(j, b); y <= std::max(j, b) && box_free; ++y) {
-      for (int x = std::min(i, a); x <= std::max(i, a); ++x) {
-        if (!g.underFree(g.index(x, y))) {
-          box_free = false;
-          break;
-        }
-      }
-    }
-    return box_free || index.segmentFree(g.centre(i, j), g.centre(a, b));
+  /// Lattice edge (i, j) -> (i + di, j + dj) = move k.
+  bool edgeFree(int i, int j, int k) {
+    if (pre != nullptr) return (pre->moves(g.index(i, j)) >> k) & 1u;
+    const int a = i + kMoves[k][0], b = j + kMoves[k][1];
+    return nodeFree(a, b) && segmentBetweenCentresFree(g, index, i, j, a, b);
   }
 };
 
@@ -405,26 +433,53 @@ std::int64_t attachCell(Lattice& lat, Vec2 p) {
   return -1;
 }
 
-/// 16-neighbourhood: 8 king moves and 8 knight moves (metric error <= 2.7 % instead of the
-/// 8 % of an 8-neighbourhood, which matters for picking the right homotopy class).
-constexpr int kMoves[16][2] = {{1, 0},   {-1, 0},  {0, 1},  {0, -1}, {1, 1},  {1, -1},
-                               {-1, 1},  {-1, -1}, {2, 1},  {1, 2},  {-1, 2}, {-2, 1},
-                               {-2, -1}, {-1, -2}, {1, -2}, {2, -1}};
-
 }  // namespace
 
+LatticeEdges::LatticeEdges(const FreeSpaceGrid& g, const CircleIndex& index)
+    : moves_(g.cells(), 0) {
+  node_.reset(g.cells());
+  const int nx = g.nx(), ny = g.ny();
+  for (int j = 0; j < ny; ++j) {
+    for (int i = 0; i < nx; ++i) {
+      if (centreFree(g, index, i, j)) node_.set(g.index(i, j));
+    }
+  }
+  // Each undirected edge once: the moves whose target lies after the cell in index order.
+  for (int j = 0; j < ny; ++j) {
+    for (int i = 0; i < nx; ++i) {
+      const std::size_t c = g.index(i, j);
+      if (!node_.test(c)) continue;
+      for (int k = 0; k < 16; ++k) {
+        const int a = i + kMoves[k][0], b = j + kMoves[k][1];
+        if (b < j || (b == j && a < i)) continue;  // decided from the other end
+        if (a < 0 || b < 0 || a >= nx || b >= ny) continue;
+        const std::size_t t = g.index(a, b);
+        if (!node_.test(t) || !segmentBetweenCentresFree(g, index, i, j, a, b)) continue;
+        moves_[c] |= static_cast<std::uint16_t>(1u << k);
+        moves_[t] |= static_cast<std::uint16_t>(1u << kOpposite[k]);
+      }
+    }
+  }
+}
+
 std::optional<Polyline> roadmapPath(const FreeSpaceGrid& grid, const CircleIndex& index, Vec2 start,
-                                    Vec2 goal, const StopCondition& stop, StatusCode& stop_code) {
+                                    Vec2 goal, const StopCondition& stop, StatusCode& stop_code,
+                                    const LatticeEdges* edges) {
   stop_code = StatusCode::Ok;
   const std::size_t n = grid.cells();
-  Lattice lat{grid, index, std::vector<std::uint8_t>(n, kUnknown)};
+  Lattice lat{grid, index, edges, std::vector<std::uint8_t>(edges != nullptr ? 0 : n, kUnknown)};
   const std::int64_t s = attachCell(lat, start);
   const std::int64_t t = attachCell(lat, goal);
   if (s < 0 || t < 0) return std::nullopt;
   const int nx = grid.nx(), ny = grid.ny();
   const double cw = grid.cellWidth(), ch = grid.cellHeight();
   const Vec2 target = grid.centre(static_cast<int>(t % nx), static_cast<int>(t / nx));
-  auto heuristic = [&](int i, int j) { return distance(grid.centre(i, j), target); };
+  // sqrt of the squared distance: std::hypot (distance()) costs several times more and its
+  // overflow care is not needed inside the unit-scale grid.
+  auto heuristic = [&](int i, int j) {
+    const Vec2 d = grid.centre(i, j) - target;
+    return std::sqrt(d.x * d.x + d.y * d.y);
+  };
   std::vector<double> gcost(n, std::numeric_limits<double>::infinity());
   std::vector<std::int32_t> parent(n, -1);
   CellBits closed;
@@ -461,14 +516,17 @@ std::optional<Polyline> roadmapPath(const FreeSpaceGrid& grid, const CircleIndex
       if (stop_code != StatusCode::Ok) return std::nullopt;
     }
     const int i = static_cast<int>(c % nx), j = static_cast<int>(c / nx);
+    // With the lattice decided in advance only its free moves are looked at.
+    const unsigned moves = edges != nullptr ? edges->moves(c) : 0xFFFFu;
     for (int k = 0; k < 16; ++k) {
+      if (((moves >> k) & 1u) == 0) continue;
       const int a = i + kMoves[k][0], b = j + kMoves[k][1];
       if (a < 0 || b < 0 || a >= nx || b >= ny) continue;
       const std::size_t m = grid.index(a, b);
       if (closed.test(m)) continue;
       const double ng = gcost[c] + step_cost[k];
       if (!(ng < gcost[m])) continue;
-      if (!lat.edgeFree(i, j, kMoves[k][0], kMoves[k][1])) continue;
+      if (!lat.edgeFree(i, j, k)) continue;
       gcost[m] = ng;
       parent[m] = static_cast<std::int32_t>(c);
       open.push({ng + tuning::kLatticeHeuristicWeight * heuristic(a, b), ng,

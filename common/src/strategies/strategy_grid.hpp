@@ -98,6 +98,26 @@ class OverComponents {
   std::vector<std::uint32_t> size_;  // size_[0] unused
 };
 
+/// The lattice of the roadmap search (roadmapPath) decided once per map and resolution: which
+/// cell centres are exactly free points and which of the 16 moves from each are exactly free
+/// edges (the box of cells the edge spans entirely free in the under-approximation, or else
+/// the exact segment test with the strategies' clearance). Each undirected edge is decided
+/// once, from its lower-indexed cell's canonical move. With it the search does no geometry.
+class LatticeEdges {
+ public:
+  LatticeEdges(const FreeSpaceGrid& grid, const CircleIndex& index);
+  bool nodeFree(std::size_t c) const { return node_.test(c); }
+  /// Bit k: move kMoves[k] from cell c is a free edge to a free node (c itself free).
+  std::uint16_t moves(std::size_t c) const { return moves_[c]; }
+  std::size_t heapBytes() const {
+    return node_.heapBytes() + moves_.capacity() * sizeof(std::uint16_t);
+  }
+
+ private:
+  CellBits node_;
+  std::vector<std::uint16_t> moves_;
+};
+
 /// The robust strategy's per-map cache, owned by the prepared map (PreparedMapData::roadmaps):
 /// the free-space grids (strategies' clearance) per resolution and the base roadmap
 /// resolution, each built on first use (std::call_once) and then shared by every query of
@@ -117,7 +137,11 @@ class RoadmapCache {
   /// Builds now what every query of the map uses (PreparedMap::build calls it, so its cost
   /// is the map's, not the first query's): the grids of the first roadmap search and the
   /// components of the resolutions the no_path proof runs at before any search.
-  void warm() const;
+  /// The lattices of those grids are decided with `index` (the strategies' view of the map).
+  void warm(const CircleIndex& index) const;
+  /// The lattice decided by warm() at `cells_per_side`, or null (roadmapPath then decides
+  /// nodes and edges as it goes).
+  const LatticeEdges* edges(int cells_per_side) const;
   /// Heap held by the cached grids and components (bytes).
   std::size_t heapBytes() const;
   /// The base roadmap resolution (cells per side): a power of two from kMinRoadmapCells up to
@@ -131,6 +155,7 @@ class RoadmapCache {
     std::shared_ptr<const FreeSpaceGrid> grid;
     std::once_flag components_once;
     std::shared_ptr<const OverComponents> components;
+    std::unique_ptr<const LatticeEdges> edges;  // set by warm() only, before any query
   };
   const ConfigSpace& space_;
   const double clearance_;
@@ -159,7 +184,10 @@ SeparationProof proveSeparated(const FreeSpaceGrid& grid, const OverComponents& 
 /// exactly `start` to exactly `goal` through cell centres; every segment is exactly free
 /// (checked with `index` where it leaves the cell graph). nullopt when no roadmap path exists
 /// at this resolution; Timeout/Cancelled are reported through `stop_code`.
+/// `edges`: the grid's lattice decided in advance (RoadmapCache::edges) or null; the same
+/// answer either way up to which of an edge's two directions was tested.
 std::optional<Polyline> roadmapPath(const FreeSpaceGrid& grid, const CircleIndex& index, Vec2 start,
-                                    Vec2 goal, const StopCondition& stop, StatusCode& stop_code);
+                                    Vec2 goal, const StopCondition& stop, StatusCode& stop_code,
+                                    const LatticeEdges* edges = nullptr);
 
 }  // namespace hppm::common::detail

@@ -109,7 +109,8 @@ class RoadmapSearch {
       jobs.emplace_back([this, ptr = &at]() noexcept {
         try {
           const auto grid = map_.roadmaps->grid(ptr->level);
-          ptr->path = roadmapPath(*grid, index_, a_, b_, stop_, ptr->stop_code);
+          ptr->path = roadmapPath(*grid, index_, a_, b_, stop_, ptr->stop_code,
+                                  map_.roadmaps->edges(ptr->level));
           if (ptr->path) ptr->corridor = shortenPath(*ptr->path, index_, stop_);
         } catch (...) {
           ptr->path.reset();
@@ -133,7 +134,8 @@ class RoadmapSearch {
       if (level <= tuning::kProofFirstCells && separated(grid)) return std::nullopt;
       Roadmap refined;
       refined.level = level;
-      refined.path = roadmapPath(grid, index_, a_, b_, stop_, refined.stop_code);
+      refined.path =
+          roadmapPath(grid, index_, a_, b_, stop_, refined.stop_code, map_.roadmaps->edges(level));
       if (refined.stop_code != StatusCode::Ok) {
         return stopped(refined.stop_code,
                        "during the roadmap search at " + std::to_string(level) + " cells per side");

@@ -264,6 +264,70 @@ TEST(FreeSpaceGrid, ComponentLabelsProveWhatTheFloodFillProves) {
   EXPECT_GT(cache.heapBytes(), c1->heapBytes());
 }
 
+// The lattice decided once per map (LatticeEdges) is the lattice roadmapPath decides as it
+// goes: same free nodes and edges (every decided edge re-checked exactly from both ends), same
+// roadmap paths; PreparedMap::build decides the base resolution's lattice.
+TEST(FreeSpaceGrid, LatticeDecidedOnceIsTheLazyLattice) {
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const int moves[16][2] = {{1, 0},   {-1, 0},  {0, 1},  {0, -1}, {1, 1},  {1, -1},
+                            {-1, 1},  {-1, -1}, {2, 1},  {1, 2},  {-1, 2}, {-2, 1},
+                            {-2, -1}, {-1, -2}, {1, -2}, {2, -1}};
+  int paths = 0, free_edges = 0;
+  for (int map_k = 0; map_k < 6; ++map_k) {
+    ConfigSpace space{{{0.0, 0.0}, {1.0, 1.0}}, {}};
+    for (int k = 0; k < 150; ++k) space.circles.push_back({u(rng), u(rng), 0.01 + 0.04 * u(rng)});
+    CircleIndex index(space, 1e-9);
+    for (int n : {32, 64}) {
+      detail::FreeSpaceGrid g(space, n, 1e-9);
+      const detail::LatticeEdges edges(g, index);
+      for (int j = 0; j < g.ny(); ++j) {
+        for (int i = 0; i < g.nx(); ++i) {
+          const std::size_t c = g.index(i, j);
+          const bool node = g.underFree(c) || index.pointFree(g.centre(i, j));
+          ASSERT_EQ(edges.nodeFree(c), node);
+          for (int k = 0; k < 16; ++k) {
+            const int a = i + moves[k][0], b = j + moves[k][1];
+            const bool bit = (edges.moves(c) >> k) & 1u;
+            if (a < 0 || b < 0 || a >= g.nx() || b >= g.ny() || !node) {
+              EXPECT_FALSE(bit);
+              continue;
+            }
+            const bool target = g.underFree(g.index(a, b)) || index.pointFree(g.centre(a, b));
+            const bool exact = target && index.segmentFree(g.centre(i, j), g.centre(a, b)) &&
+                               index.segmentFree(g.centre(a, b), g.centre(i, j));
+            // A free box implies an exactly free segment; the converse need not hold.
+            if (bit) {
+              EXPECT_TRUE(exact) << "cell " << i << "," << j << " move " << k;
+              ++free_edges;
+            } else {
+              EXPECT_FALSE(exact) << "cell " << i << "," << j << " move " << k;
+            }
+          }
+        }
+      }
+      for (int q = 0; q < 10; ++q) {
+        const Vec2 a{u(rng), u(rng)}, b{u(rng), u(rng)};
+        if (!index.pointFree(a) || !index.pointFree(b)) continue;
+        StatusCode sc1 = StatusCode::Ok, sc2 = StatusCode::Ok;
+        const auto lazy = detail::roadmapPath(g, index, a, b, StopCondition{}, sc1);
+        const auto pre = detail::roadmapPath(g, index, a, b, StopCondition{}, sc2, &edges);
+        ASSERT_EQ(lazy.has_value(), pre.has_value());
+        if (lazy) {
+          EXPECT_EQ(*lazy, *pre);
+          ++paths;
+        }
+      }
+    }
+  }
+  EXPECT_GT(paths, 30);
+  EXPECT_GT(free_edges, 10000);
+  const Family& f = family("paper-200-s1");
+  const detail::RoadmapCache& cache = *detail::PreparedMapAccess::data(*f.map).roadmaps;
+  EXPECT_NE(cache.edges(cache.baseResolution()), nullptr);
+  EXPECT_EQ(cache.edges(96), nullptr);
+}
+
 // ------------------------------------------------------------------------------------
 // Every family: valid paths within a generous factor of the optimum (quality regression
 // guard, not a speed test).
