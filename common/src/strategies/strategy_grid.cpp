@@ -104,9 +104,10 @@ std::shared_ptr<const OverComponents> RoadmapCache::components(int cells_per_sid
 
 void RoadmapCache::warm(const CircleIndex& index) const {
   const int base = baseResolution();
+  // The resolutions RoadmapSearch::run searches first (strategy_robust.cpp).
   for (const int level : {base / 2, base, base * 2}) {
-    if (level == base ||
-        (level >= tuning::kMinAlternativeCells && level <= tuning::kMaxAlternativeCells)) {
+    if (level == base || (level == base / 2 && level >= tuning::kMinAlternativeCells) ||
+        (level == base * 2 && level <= tuning::kMaxAlternativeCells)) {
       const auto g = grid(level);
       const auto k = static_cast<std::size_t>(std::countr_zero(static_cast<unsigned>(level)));
       if (k < slots_.size() && !slots_[k].edges) {

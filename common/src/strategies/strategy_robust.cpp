@@ -5,11 +5,12 @@
 //    labelled once per map at the base resolution (and twice it when coarse) by
 //    PreparedMap::build: if start and goal lie in different over-approximated components they
 //    provably lie in different free components -> NoPath naming the circles of the
-//    separating chain, at the cost of one label comparison. Then the exact lattice A* (roadmap) at
-//    the base resolution and its neighbours, in parallel; each roadmap is shortened (shortcut +
-//    vertex relaxation, exact checks) into a corridor and the shortest corridor picks the homotopy
-//    class. When no lattice connects the points: flood fill again, refine the resolution, up to
-//    kMaxRoadmapCells; still undecided -> Failed, saying so.
+//    separating chain, at the cost of one label comparison. Then the exact lattice A* (roadmap;
+//    its lattice decided once per map, LatticeEdges) at the base resolution and half it, and at
+//    twice it when those two disagree; each roadmap is shortened (shortcut + vertex
+//    relaxation, exact checks) into a corridor and the shortest corridor picks the homotopy
+//    class. When no lattice connects the points: flood fill again, refine the resolution, up
+//    to kMaxRoadmapCells; still undecided -> Failed, saying so.
 // 3. Auxiliary points are roadmap vertices about one leg length apart (leg length from the
 //    obstacle density). Every leg is traced by HPPM on its local confined map, all legs in
 //    parallel; a failed leg is split at its middle roadmap vertex and retried; as a last
@@ -19,10 +20,13 @@
 //    returned; the roadmap corridor stands in only for failed legs (step 3) or when the
 //    assembly fails the exact check, both reported in failed_tracks (plan() runs the
 //    independent validator last).
+// Tasks (resolutions, legs) go to the executor only on maps of kParallelMinCircles or more;
+// smaller maps run serially (same tasks, same order, same path).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <optional>
 #include <string>
 
@@ -64,11 +68,11 @@ class RoadmapSearch {
                 const StopCondition& stop, PlanResult& res)
       : map_(map), index_(index), a_(a), b_(b), stop_(stop), res_(res) {}
 
-  // First the base resolution's flood fill (cheap on coarse grids: an enclosed start or
-  // goal is answered before any search runs), then the lattice search at the base resolution
-  // and its neighbours in parallel: each resolution closes different narrow gaps, so their
-  // shortened corridors can lie in different homotopy classes; the shortest wins (ties: the
-  // lower resolution). Then refinement.
+  // First the no_path proof from the labelled components (an enclosed start or goal is
+  // answered before any search runs), then the lattice search at the base resolution and half
+  // it in parallel, and at twice it when those disagree: each resolution closes different
+  // narrow gaps, so their shortened corridors can lie in different homotopy classes; the
+  // shortest wins (ties: the lower resolution). Then refinement.
   std::optional<Roadmap> run(TaskExecutor& executor) {
     const int base = map_.roadmaps->baseResolution();
     // The components of these grids were labelled when the map was prepared
@@ -80,8 +84,29 @@ class RoadmapSearch {
     std::vector<Roadmap> attempts;
     if (base / 2 >= tuning::kMinAlternativeCells) attempts.push_back({base / 2, {}, {}, {}});
     attempts.push_back({base, {}, {}, {}});
-    if (base * 2 <= tuning::kMaxAlternativeCells) attempts.push_back({base * 2, {}, {}, {}});
     searchInParallel(attempts, executor);
+    // The finer neighbour only when the coarse ones disagree (their shortened corridors differ
+    // by more than kFineLevelAgreement, or one found no path): then a gap that only the finer
+    // lattice resolves may decide the homotopy class. When they agree it rarely does, and it
+    // costs more than both coarse searches together.
+    if (base * 2 <= tuning::kMaxAlternativeCells) {
+      bool need = attempts.size() < 2;
+      double lo = std::numeric_limits<double>::infinity(), hi = 0.0;
+      for (const Roadmap& at : attempts) {
+        if (!at.path) {
+          need = true;
+          continue;
+        }
+        const double len = polylineLength(at.corridor);
+        lo = std::min(lo, len);
+        hi = std::max(hi, len);
+      }
+      if (need || hi > lo * (1.0 + tuning::kFineLevelAgreement)) {
+        std::vector<Roadmap> fine{{base * 2, {}, {}, {}}};
+        searchInParallel(fine, executor);
+        attempts.push_back(std::move(fine.front()));
+      }
+    }
     const Roadmap* best = nullptr;
     for (const Roadmap& at : attempts) {
       if (at.stop_code == StatusCode::Internal) {
@@ -274,13 +299,20 @@ PlanResult planRobust(const PreparedMapData& map, const PlanRequest& request,
     return res;
   }
 
+  // Small maps run serially: a whole query there costs about a millisecond, in tasks of tens
+  // of microseconds, and handing them to other threads (wake-up, queue, cold caches) cost more
+  // than the second core saved (issue 9: 2 threads 15-40 % slower than 1 on paper-200,
+  // enclosed, narrow). The tasks and their order are the same either way, so the path does not
+  // depend on it.
+  InlineExecutor serial;
+  TaskExecutor& tasks = map.space.circles.size() >= tuning::kParallelMinCircles ? executor : serial;
+
   // 2. Roadmap / separation proof.
-  const std::optional<Roadmap> roadmap = RoadmapSearch(map, index, a, b, stop, res).run(executor);
+  const std::optional<Roadmap> roadmap = RoadmapSearch(map, index, a, b, stop, res).run(tasks);
   if (!roadmap) return res;
 
   // 3. HPPM legs between auxiliary points taken from the roadmap.
-  const Polyline assembled =
-      traceLegsAlong(map, index, *roadmap->path, request, stop, executor, res);
+  const Polyline assembled = traceLegsAlong(map, index, *roadmap->path, request, stop, tasks, res);
 
   // 4. The path is the HPPM assembly, shortened (shortcut + vertex relaxation, every change
   //    checked exactly). The corridor never replaces it for being shorter: it is used only

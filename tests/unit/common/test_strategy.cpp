@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -18,6 +19,7 @@
 #include "hppm/common/map_io.hpp"
 #include "hppm/common/path_validator.hpp"
 #include "hppm/common/planner.hpp"
+#include "hppm/common/task_executor.hpp"
 #include "hppm/common/tuning.hpp"
 #include "hppm/common/worker_pool.hpp"
 #include "numerics/spatial_grid.hpp"
@@ -326,6 +328,41 @@ TEST(FreeSpaceGrid, LatticeDecidedOnceIsTheLazyLattice) {
   const detail::RoadmapCache& cache = *detail::PreparedMapAccess::data(*f.map).roadmaps;
   EXPECT_NE(cache.edges(cache.baseResolution()), nullptr);
   EXPECT_EQ(cache.edges(96), nullptr);
+}
+
+// Small maps plan serially whatever executor is given (their tasks are too short to hand
+// off); large ones use it. Same path either way.
+class CountingExecutor final : public TaskExecutor {
+ public:
+  void runAll(std::vector<std::function<void()>>& tasks) override {
+    ++batches;
+    for (auto& t : tasks) t();
+  }
+  unsigned concurrency() const override { return 2; }
+  int batches = 0;
+};
+
+TEST(RobustStrategy, SerialOnSmallMapsParallelOnLargeOnes) {
+  for (const std::string name : {"paper-200-s1", "scale-20000-s1"}) {
+    const Family& f = family(name);
+    const bool large = f.map->space().circles.size() >= tuning::kParallelMinCircles;
+    for (std::size_t q = 0; q < 3; ++q) {
+      PlanRequest req;
+      req.start = f.queries.queries[q].start;
+      req.goal = f.queries.queries[q].goal;
+      CountingExecutor counting;
+      InlineExecutor inline_exec;
+      const PlanResult a = plan(*f.map, req, StopCondition{}, counting);
+      const PlanResult b = plan(*f.map, req, StopCondition{}, inline_exec);
+      ASSERT_EQ(a.status, StatusCode::Ok) << name << " query " << q;
+      EXPECT_EQ(a.path, b.path);
+      if (large) {
+        EXPECT_GT(counting.batches, 0) << name;
+      } else {
+        EXPECT_EQ(counting.batches, 0) << name;
+      }
+    }
+  }
 }
 
 // ------------------------------------------------------------------------------------

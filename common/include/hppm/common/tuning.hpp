@@ -154,9 +154,20 @@ inline constexpr int kProofFirstCells = 128;
 /// more than the homotopy choice they buy).
 inline constexpr int kMinAlternativeCells = 32;
 inline constexpr int kMaxAlternativeCells = 128;
+/// The finer alternative (2x base) is searched only when the shortened corridors of base/2 and
+/// base differ by more than this fraction (or one found none). 0.5 %: on the generated
+/// paper-200 / enclosed / narrow seeds (bench_speed) it skips the fine search on most
+/// queries while the median length / optimum moves < 0.1 % (p95 1.011 -> 1.024 on paper-200,
+/// 1.023 -> 1.043 on enclosed).
+inline constexpr double kFineLevelAgreement = 0.005;
 /// Weight on the A* heuristic of the lattice search. 1 is optimal on the lattice; 1.03
 /// expands 2-3x fewer cells on the random maps while the shortened length changes < 0.1 %.
 inline constexpr double kLatticeHeuristicWeight = 1.03;
+
+/// The robust strategy hands its tasks (roadmap resolutions, legs) to the executor only on
+/// maps with at least this many circles; smaller maps run serially on the calling thread
+/// (their tasks are too short to pay for the hand-off; see strategy_robust.cpp).
+inline constexpr std::size_t kParallelMinCircles = 5000;
 
 // --- Robust: HPPM legs along the corridor -------------------------------------------------
 /// Auxiliary points are roadmap vertices about one leg length apart along the roadmap. The
