@@ -463,6 +463,40 @@ LatticeEdges::LatticeEdges(const FreeSpaceGrid& g, const CircleIndex& index)
   }
 }
 
+namespace {
+
+/// The lattice search's per-cell arrays, one set per thread (see roadmapPath).
+struct SearchScratch {
+  std::vector<std::uint32_t> stamp;  // == a search's open mark: g/parent valid; +1: closed
+  std::vector<double> g;
+  std::vector<std::int32_t> parent;
+  std::uint32_t generation = 0;
+
+  /// A fresh pair of marks (open, open + 1) never used before on these arrays.
+  std::uint32_t nextGeneration() {
+    if (generation >= std::numeric_limits<std::uint32_t>::max() - 2) {
+      std::fill(stamp.begin(), stamp.end(), 0u);
+      generation = 0;
+    }
+    generation += 2;
+    return generation;
+  }
+};
+
+/// Grids up to this many cells (1024^2: 16 MB) reuse the thread's arrays; the rare finer
+/// refinements allocate their own so that no thread keeps more.
+constexpr std::size_t kScratchMaxCells = std::size_t{1} << 20;
+
+void fit(SearchScratch& s, std::size_t cells) {
+  if (s.stamp.size() < cells) {
+    s.stamp.resize(cells, 0u);
+    s.g.resize(cells);
+    s.parent.resize(cells);
+  }
+}
+
+}  // namespace
+
 std::optional<Polyline> roadmapPath(const FreeSpaceGrid& grid, const CircleIndex& index, Vec2 start,
                                     Vec2 goal, const StopCondition& stop, StatusCode& stop_code,
                                     const LatticeEdges* edges) {
@@ -481,10 +515,20 @@ std::optional<Polyline> roadmapPath(const FreeSpaceGrid& grid, const CircleIndex
     const Vec2 d = grid.centre(i, j) - target;
     return std::sqrt(d.x * d.x + d.y * d.y);
   };
-  std::vector<double> gcost(n, std::numeric_limits<double>::infinity());
-  std::vector<std::int32_t> parent(n, -1);
-  CellBits closed;
-  closed.reset(n);
+  // Per-thread search state reused across searches: a cell's g and parent count only when its
+  // stamp is this search's (no O(cells) reset, no fresh pages for every query; a 512^2 grid
+  // needs 4 MB). Logically fresh for every search, so the result is the same.
+  thread_local SearchScratch reused;
+  SearchScratch own;
+  SearchScratch& sc = n <= kScratchMaxCells ? reused : own;
+  fit(sc, n);
+  const std::uint32_t open_mark = sc.nextGeneration(), closed_mark = open_mark + 1;
+  auto gcost = [&](std::size_t c) {
+    return sc.stamp[c] == open_mark || sc.stamp[c] == closed_mark
+               ? sc.g[c]
+               : std::numeric_limits<double>::infinity();
+  };
+  auto isClosed = [&](std::size_t c) { return sc.stamp[c] == closed_mark; };
   // Ties on f are broken toward the larger g (deeper nodes first), then by cell index.
   struct Entry {
     double f, g;
@@ -496,7 +540,9 @@ std::optional<Polyline> roadmapPath(const FreeSpaceGrid& grid, const CircleIndex
     }
   };
   std::priority_queue<Entry, std::vector<Entry>, std::greater<>> open;
-  gcost[s] = 0.0;
+  sc.stamp[s] = open_mark;
+  sc.g[s] = 0.0;
+  sc.parent[s] = -1;
   open.push({heuristic(static_cast<int>(s % nx), static_cast<int>(s / nx)), 0.0,
              static_cast<std::uint32_t>(s)});
   double step_cost[16];
@@ -506,8 +552,8 @@ std::optional<Polyline> roadmapPath(const FreeSpaceGrid& grid, const CircleIndex
   while (!open.empty()) {
     const std::uint32_t c = open.top().c;
     open.pop();
-    if (closed.test(c)) continue;
-    closed.set(c);
+    if (isClosed(c)) continue;
+    sc.stamp[c] = closed_mark;
     if (static_cast<std::int64_t>(c) == t) {
       found = true;
       break;
@@ -524,19 +570,20 @@ std::optional<Polyline> roadmapPath(const FreeSpaceGrid& grid, const CircleIndex
       const int a = i + kMoves[k][0], b = j + kMoves[k][1];
       if (a < 0 || b < 0 || a >= nx || b >= ny) continue;
       const std::size_t m = grid.index(a, b);
-      if (closed.test(m)) continue;
-      const double ng = gcost[c] + step_cost[k];
-      if (!(ng < gcost[m])) continue;
+      if (isClosed(m)) continue;
+      const double ng = sc.g[c] + step_cost[k];
+      if (!(ng < gcost(m))) continue;
       if (!lat.edgeFree(i, j, k)) continue;
-      gcost[m] = ng;
-      parent[m] = static_cast<std::int32_t>(c);
+      sc.stamp[m] = open_mark;
+      sc.g[m] = ng;
+      sc.parent[m] = static_cast<std::int32_t>(c);
       open.push({ng + tuning::kLatticeHeuristicWeight * heuristic(a, b), ng,
                  static_cast<std::uint32_t>(m)});
     }
   }
   if (!found) return std::nullopt;
   Polyline cells;
-  for (std::int64_t c = t; c >= 0; c = parent[c]) {
+  for (std::int64_t c = t; c >= 0; c = sc.parent[c]) {
     cells.push_back(grid.centre(static_cast<int>(c % nx), static_cast<int>(c / nx)));
     if (c == s) break;
   }
