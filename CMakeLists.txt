@@ -18,9 +18,12 @@ option(HPPM_SANITIZE "Sanitizer set: '', 'address' (ASan+UBSan) or 'thread'" "")
 include(GNUInstallDirs)
 
 # Warnings live in one interface target that every project target links PRIVATE.
+# -Werror=unused-result: dropping a [[nodiscard]] Status, Result or PlanResult is a build
+# error (a deliberate drop is written `(void)call(); // why`).
 add_library(hppm_warnings INTERFACE)
 target_compile_options(hppm_warnings INTERFACE
-  $<$<COMPILE_LANGUAGE:CXX>:-Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor>)
+  $<$<COMPILE_LANGUAGE:CXX>:-Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor
+  -Werror=unused-result>)
 
 if(HPPM_SANITIZE STREQUAL "address")
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)

@@ -19,10 +19,6 @@ using common::StatusCode;
 using nlohmann::json;
 
 /// Thrown inside this file only, caught in parseConfig(): carries the "path: message" text.
-// The longest deadline a config may set (one hour), for limits.max_deadline_ms and
-// planner.deadline_ms.
-constexpr double kMaxConfigDeadlineMs = 3.6e6;
-
 struct ConfigError {
   std::string text;
 };

@@ -213,10 +213,11 @@ double measureHppmReferenceMs(std::size_t fi) {
   for (std::size_t q = 0; q < f.queries.size(); ++q) {
     const double cpu0 = processCpuSeconds();
     const auto t0 = Clock::now();
-    common::plan(*g_prepared[fi], {f.queries[q].start, f.queries[q].goal, options},
-                 common::StopCondition::after(
-                     std::chrono::milliseconds(static_cast<long>(g_config.hppm_deadline_ms))),
-                 pool);
+    // Timing only (the OMPL planners' budget): the hppm rows plan and check these queries.
+    (void)common::plan(*g_prepared[fi], {f.queries[q].start, f.queries[q].goal, options},
+                       common::StopCondition::after(
+                           std::chrono::milliseconds(static_cast<long>(g_config.hppm_deadline_ms))),
+                       pool);
     const double t =
         g_config.cpu_clock ? 1000.0 * (processCpuSeconds() - cpu0) : elapsedMs(t0, Clock::now());
     all.push_back(t);

@@ -2,6 +2,7 @@
 
 #include "hppm/common/map_id.hpp"
 #include "hppm/ros2/names.hpp"
+#include "hppm/server/config.hpp"
 #include "ros2_config_json.hpp"
 #include "text.hpp"
 
@@ -156,7 +157,7 @@ Status validateRos2Config(const Ros2Config& c, std::uint32_t max_map_id_bytes) {
   }
   if (Status s = range(c.cover_tolerance_m, 0.0, 100.0, "ros2.cover_tolerance_m"); !s) return s;
   if (Status s = rangeU(c.max_cells, 1, 1u << 26, "ros2.max_cells"); !s) return s;
-  if (Status s = range(c.deadline_ms, 0.0, 3.6e6, "ros2.deadline_ms"); !s) return s;
+  if (Status s = range(c.deadline_ms, 0.0, kMaxConfigDeadlineMs, "ros2.deadline_ms"); !s) return s;
   if (Status s = rangeU(c.reply_wait_ms, 0, 60000, "ros2.reply_wait_ms"); !s) return s;
   if (Status s = range(c.path_spacing_m, 0.0, 1000.0, "ros2.path_spacing_m"); !s) return s;
   if (Status s = range(c.goal_tolerance_m, 0.0, 1000.0, "ros2.goal_tolerance_m"); !s) return s;

@@ -145,9 +145,9 @@ class Client {
   common::PlanResult plan(const PlanQuery& query, std::chrono::milliseconds timeout);
 
   /// Like plan() but returns at once; the future becomes ready with the same result.
-  std::future<common::PlanResult> planAsync(const PlanQuery& query);
-  std::future<common::PlanResult> planAsync(const PlanQuery& query,
-                                            std::chrono::milliseconds timeout);
+  [[nodiscard]] std::future<common::PlanResult> planAsync(const PlanQuery& query);
+  [[nodiscard]] std::future<common::PlanResult> planAsync(const PlanQuery& query,
+                                                          std::chrono::milliseconds timeout);
 
   /// Callback variant: `done` runs exactly once, on the client's receive thread (or on the
   /// calling thread when the request cannot be sent at all). It must not block for long;

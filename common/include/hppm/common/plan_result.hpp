@@ -33,7 +33,8 @@ struct FailedTrack {
 
 /// The outcome of one planning request. When status is Ok, `path` runs from exactly the
 /// start to exactly the goal and has passed validatePath(); otherwise `path` is empty.
-struct PlanResult {
+/// [[nodiscard]]: a call whose result is dropped warns, like Status.
+struct [[nodiscard]] PlanResult {
   StatusCode status = StatusCode::Failed;
   std::string message;                   ///< empty on success; otherwise says why, precisely
   Polyline path;                         ///< map frame

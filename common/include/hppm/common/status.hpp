@@ -85,7 +85,10 @@ std::string_view statusName(StatusCode code) noexcept;
 std::string_view mapV1StatusString(StatusCode code) noexcept;
 
 /// A code with a human-readable message. Cheap to copy for Ok (empty message).
-class Status {
+/// [[nodiscard]]: a call whose Status is dropped warns (-Wunused-result, an error in this
+/// build); a call whose outcome is deliberately ignored says so with a (void) cast and a
+/// comment.
+class [[nodiscard]] Status {
  public:
   Status() = default;
   Status(StatusCode code, std::string message) : code_(code), message_(std::move(message)) {}
@@ -106,9 +109,9 @@ class Status {
 };
 
 /// Either a value or a non-ok Status. Accessing value() of an error is a programming error
-/// (asserted in debug builds).
+/// (asserted in debug builds). [[nodiscard]] like Status.
 template <typename T>
-class Result {
+class [[nodiscard]] Result {
  public:
   Result(T value) : data_(std::move(value)) {}         // NOLINT(implicit)
   Result(Status status) : data_(std::move(status)) {}  // NOLINT(implicit)

@@ -45,8 +45,8 @@ struct TrackOptions {
   double newton_tolerance = 0.0;
 };
 
-/// The outcome of tracing one curve.
-struct TrackResult {
+/// The outcome of tracing one curve ([[nodiscard]], like Status).
+struct [[nodiscard]] TrackResult {
   /// Ok (reached B; points.back() == goal bit-exactly) or one of PredictorBlocked,
   /// Reversion, CorrectorDiverged, SingularJacobian, Stagnation, StepLimit, LambdaDiverged,
   /// Timeout, Cancelled, InvalidRequest (bad input: A == B, A or B blocked, non-finite).

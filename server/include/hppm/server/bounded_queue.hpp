@@ -19,7 +19,7 @@ class BoundedQueue {
   explicit BoundedQueue(std::size_t capacity) : capacity_(capacity == 0 ? 1 : capacity) {}
 
   /// Appends unless full or closed. @return false (item untouched) when full or closed.
-  bool tryPush(T& item) {
+  [[nodiscard]] bool tryPush(T& item) {
     {
       std::lock_guard lock(mutex_);
       if (closed_ || items_.size() >= capacity_) return false;
@@ -30,7 +30,7 @@ class BoundedQueue {
   }
 
   /// Removes the oldest item if there is one; never blocks.
-  std::optional<T> tryPop() {
+  [[nodiscard]] std::optional<T> tryPop() {
     std::lock_guard lock(mutex_);
     if (items_.empty()) return std::nullopt;
     T item = std::move(items_.front());
@@ -39,7 +39,7 @@ class BoundedQueue {
   }
 
   /// Waits for an item; returns nullopt once closed and empty.
-  std::optional<T> pop() {
+  [[nodiscard]] std::optional<T> pop() {
     std::unique_lock lock(mutex_);
     ready_.wait(lock, [&] { return closed_ || !items_.empty(); });
     if (items_.empty()) return std::nullopt;

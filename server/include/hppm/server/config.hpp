@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "hppm/common/limits.hpp"
 #include "hppm/common/occupancy_grid.hpp"
 #include "hppm/common/planner_options.hpp"
 #include "hppm/common/status.hpp"
@@ -17,12 +18,16 @@
 
 namespace hppm::server {
 
+/// The longest deadline a config may set (one hour): limits.max_deadline_ms,
+/// planner.deadline_ms and ros2.deadline_ms.
+inline constexpr double kMaxConfigDeadlineMs = 3.6e6;
+
 /// Size and time limits applied to every request on receipt (each at most its wire bound in
 /// hppm/common/limits.hpp).
 struct RequestLimits {
   /// Circles in a map (uploaded, preloaded, or converted from a grid). The wire bound: large
   /// robot maps convert to tens of thousands of circles.
-  std::uint32_t max_circles = 200000;
+  std::uint32_t max_circles = common::kMaxWireCircles;
   std::uint32_t max_path_points = 200000;  ///< points in a reply path (output check)
   std::uint32_t max_string_length = 128;   ///< map ids (bytes)
   double max_deadline_ms = 60000.0;        ///< a request's deadline is capped to this

@@ -24,7 +24,7 @@ class DedupeWindow {
   DedupeWindow(std::size_t window, std::size_t max_clients);
 
   /// Records `id`. @return true when it is new (answer it), false when seen before.
-  bool firstTime(const RequestId& id);
+  [[nodiscard]] bool firstTime(const RequestId& id);
 
   std::size_t clientsTracked() const;
 

@@ -66,6 +66,6 @@ class FaultInjectingBackend final : public PlannerBackend {
 
 /// Parses a status given as a number ("203") or a snake_case name ("timeout").
 /// @return whether `text` names a StatusCode; the code in `out`.
-bool parseStatusCode(std::string_view text, common::StatusCode& out) noexcept;
+[[nodiscard]] bool parseStatusCode(std::string_view text, common::StatusCode& out) noexcept;
 
 }  // namespace hppm::server

@@ -24,7 +24,7 @@ class TokenBucket {
   TokenBucket(double rate_per_s, double burst);
 
   /// Takes one token if available at time `now`. @return whether one was taken.
-  bool tryTake(Clock::time_point now = Clock::now());
+  [[nodiscard]] bool tryTake(Clock::time_point now = Clock::now());
 
  private:
   const double rate_per_s_;
