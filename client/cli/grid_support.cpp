@@ -4,7 +4,9 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 
 #include "exit_codes.hpp"
@@ -54,15 +56,22 @@ std::shared_ptr<const common::GridMap> loadGridMap(const std::string& path, cons
   options.tolerance = flags.tolerance;
   options.name = flags.name.empty() ? std::filesystem::path(path).stem().string() : flags.name;
   // Progress on a terminal, for conversions that take a while (a big grid): one line,
-  // rewritten in place, shown after half a second.
+  // rewritten in place, shown after half a second (HPPM_PROGRESS_AFTER_MS: another delay in
+  // milliseconds, e.g. 0 for the test that runs the CLI on a pseudo-terminal).
   const bool tty = ::isatty(STDERR_FILENO) == 1;
+  double after_s = 0.5;
+  if (const char* env = std::getenv("HPPM_PROGRESS_AFTER_MS"); env != nullptr && *env != '\0') {
+    char* end = nullptr;
+    const double ms = std::strtod(env, &end);
+    if (end != env && *end == '\0' && std::isfinite(ms) && ms >= 0.0) after_s = ms / 1000.0;
+  }
   const auto t0 = std::chrono::steady_clock::now();
   int shown = -1;
   if (tty) {
     options.progress = [&](double fraction) {
       const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       const int pct = static_cast<int>(fraction * 100.0);
-      if (s < 0.5 || pct == shown) return;
+      if (s < after_s || pct == shown) return;
       shown = pct;
       std::fprintf(stderr, "\rconverting %s: %3d%%", path.c_str(), pct);
       std::fflush(stderr);

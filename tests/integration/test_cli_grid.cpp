@@ -1,9 +1,11 @@
 // The built `hppm` CLI on occupancy-grid maps: `maps import`, `plan --local --map FILE.yaml|
 // FILE.map`, the grid SVG layer, and the usage and input errors (exit codes 2 and 3).
 #include <gtest/gtest.h>
+#include <pty.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -69,6 +71,57 @@ CliRun hppm(const std::vector<std::string>& args) {
   run.err = readAll(err_file);
   std::remove(err_file.c_str());
   return run;
+}
+
+/// Runs `hppm ARGS...` on a pseudo-terminal (stdout and stderr both on it) with
+/// HPPM_PROGRESS_AFTER_MS set; CliRun::out holds everything the terminal received.
+CliRun hppmOnTerminal(const std::vector<std::string>& args, const char* progress_after_ms) {
+  CliRun run;
+  int master = -1;
+  const pid_t pid = ::forkpty(&master, nullptr, nullptr, nullptr);
+  if (pid < 0) return run;
+  if (pid == 0) {
+    ::setenv("HPPM_PROGRESS_AFTER_MS", progress_after_ms, 1);
+    std::vector<char*> argv{const_cast<char*>(HPPM_CLI_PATH)};
+    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    ::execv(HPPM_CLI_PATH, argv.data());
+    ::_exit(127);
+  }
+  char buf[4096];
+  for (;;) {
+    const ssize_t n = ::read(master, buf, sizeof buf);
+    if (n > 0) {
+      run.out.append(buf, static_cast<std::size_t>(n));
+    } else if (n < 0 && errno == EINTR) {
+      continue;
+    } else {
+      break;  // EIO once the child has exited and closed the terminal
+    }
+  }
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  ::close(master);
+  run.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return run;
+}
+
+TEST(CliGrid, ConversionProgressOnATerminalOnly) {
+  // On a terminal the conversion shows "converting FILE: NN%" on stderr, rewritten in place
+  // (after HPPM_PROGRESS_AFTER_MS, default 500 ms; 0 here so the test does not depend on the
+  // machine's speed) and clears the line when done; into a file it writes no progress.
+  const std::string yaml = kReal + "cob-ipa-apartment/map.yaml";
+  const std::string out = temp("cob-progress.map.json");
+  const CliRun tty =
+      hppmOnTerminal({"maps", "import", yaml, "--robot-radius", "0.2", "-o", out}, "0");
+  EXPECT_EQ(tty.code, 0) << tty.out;
+  EXPECT_NE(tty.out.find("\rconverting " + yaml + ":   0%"), std::string::npos) << tty.out;
+  EXPECT_NE(tty.out.find("\rconverting " + yaml + ": 100%"), std::string::npos) << tty.out;
+  EXPECT_NE(tty.out.find("circles"), std::string::npos) << tty.out;  // the report follows
+  const CliRun file = hppm({"maps", "import", yaml, "--robot-radius", "0.2", "-o", out});
+  EXPECT_EQ(file.code, 0) << file.err;
+  EXPECT_EQ(file.err.find("converting"), std::string::npos) << file.err;
+  std::remove(out.c_str());
 }
 
 TEST(CliGrid, ImportWritesTheMapAndReportsTheConversion) {

@@ -3,6 +3,8 @@
 // when only the circles separate, the sidecar file, and the SVG grid layer.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "hppm/common/grid_map.hpp"
 #include "hppm/common/grid_sidecar.hpp"
 #include "hppm/common/svg.hpp"
@@ -71,6 +73,31 @@ TEST(GridMap, PlansThroughTheDoorAndEveryPathPassesTheGridCheck) {
   const PlanResult s = planIt(*m, world(g, 2.5, 2.5), world(g, 15.5, 17.5));
   ASSERT_EQ(s.status, StatusCode::Ok);
   EXPECT_EQ(s.path.size(), 2u);
+}
+
+TEST(GridMap, PathsArePulledTautOnTheGridNotOnTheCircles) {
+  // One blocked cell (the square [10, 11]^2 of a 21 x 21 grid at resolution 1), robot radius
+  // 0.5, start and goal level with it: the shortest path is a tangent, an arc round corner
+  // (10, 11), the top side y = 11.5 and the mirror image. The circles reach up to half a cell
+  // further into free space than the cell; the path is pulled taut against the cell itself.
+  OccupancyGrid g;
+  g.width = g.height = 21;
+  g.resolution = 1.0;
+  g.cells.assign(21 * 21, F);
+  g.cells[g.index(10, 10)] = O;
+  const double r = 0.5;
+  const auto m = build(g, r);
+  ASSERT_TRUE(m);
+  const Vec2 s{5.0, 10.5}, t{16.0, 10.5}, c{10.0, 11.0};
+  const double d = distance(s, c);
+  const double turn = std::atan2(c.y - s.y, c.x - s.x) + std::asin(r / d);
+  const double optimum = 2 * (std::sqrt(d * d - r * r) + r * turn) + 1.0;
+  const PlanResult p = planIt(*m, s, t);
+  ASSERT_EQ(p.status, StatusCode::Ok) << p.message;
+  EXPECT_TRUE(m->checker().checkPath(p.path, r));
+  EXPECT_GE(p.length, optimum - 1e-9);
+  // Measured: 0.22 % above the optimum; 0.71 % without the pulling on the grid.
+  EXPECT_LE(p.length, optimum * 1.004) << "optimum " << optimum;
 }
 
 TEST(GridMap, StartAndGoalAreJudgedOnTheGrid) {

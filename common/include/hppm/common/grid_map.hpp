@@ -89,7 +89,9 @@ Status validateGridRequest(const GridMap& map, const PlanRequest& request);
 ///    start and goal provably separated on the grid -> NoPath.
 /// 2. A start or goal inside the cover's tolerance band (free on the grid, inside a grown
 ///    circle) is joined to the nearest circle-free point around it by a grid-checked segment.
-/// 3. plan() on the circles; its path is shortened where the grid check allows.
+/// 3. plan() on the circles; its path is shortened where the grid check allows (shortcuts,
+///    then two sweeps pulling each vertex taut against the grid's blocked cells: the circles
+///    reach up to the tolerance into free space, the grid does not).
 /// 4. Every Ok path passes GridChecker::checkPath() at the robot radius before it is
 ///    returned; a failure there is a bug, reported as Internal with no path.
 /// A NoPath of the circles that the grid does not confirm becomes Failed (a passage narrower
