@@ -7,10 +7,10 @@
 //    provably lie in different free components -> NoPath naming the circles of the
 //    separating chain, at the cost of one label comparison. Then the exact lattice A* (roadmap;
 //    its lattice decided once per map, LatticeEdges) at the base resolution and half it, and at
-//    twice it when those two disagree; each roadmap is shortened (shortcut + vertex
-//    relaxation, exact checks) into a corridor and the shortest corridor picks the homotopy
-//    class. When no lattice connects the points: flood fill again, refine the resolution, up
-//    to kMaxRoadmapCells; still undecided -> Failed, saying so.
+//    twice it when those two disagree; each roadmap is shortcut (greedy visibility, exact
+//    checks; tuning::kCorridorShortenPasses relaxation passes) into a corridor and the
+//    shortest corridor picks the homotopy class. When no lattice connects the points: flood fill
+//    again, refine the resolution, up to kMaxRoadmapCells; still undecided -> Failed, saying so.
 // 3. Auxiliary points are roadmap vertices about one leg length apart (leg length from the
 //    obstacle density). Every leg is traced by HPPM on its local confined map, all legs in
 //    parallel; a failed leg is split at its middle roadmap vertex and retried; as a last
@@ -136,7 +136,7 @@ class RoadmapSearch {
           const auto grid = map_.roadmaps->grid(ptr->level);
           ptr->path = roadmapPath(*grid, index_, a_, b_, stop_, ptr->stop_code,
                                   map_.roadmaps->edges(ptr->level));
-          if (ptr->path) ptr->corridor = shortenPath(*ptr->path, index_, stop_);
+          if (ptr->path) ptr->corridor = corridorOf(*ptr->path);
         } catch (...) {
           ptr->path.reset();
           ptr->stop_code = StatusCode::Internal;
@@ -166,7 +166,7 @@ class RoadmapSearch {
                        "during the roadmap search at " + std::to_string(level) + " cells per side");
       }
       if (refined.path) {
-        refined.corridor = shortenPath(*refined.path, index_, stop_);
+        refined.corridor = corridorOf(*refined.path);
         return refined;
       }
       if (level > tuning::kProofFirstCells && separated(grid)) return std::nullopt;
@@ -179,6 +179,12 @@ class RoadmapSearch {
         return std::nullopt;
       }
     }
+  }
+
+  // A roadmap's corridor: its path shortcut (exact checks) tuning::kCorridorShortenPasses
+  // relaxation passes deep; enough to compare homotopy classes.
+  Polyline corridorOf(const Polyline& path) const {
+    return shortenPath(path, index_, stop_, tuning::kCorridorShortenPasses);
   }
 
   // The flood fill's proof on `grid`; when it proves A and B apart, res is NoPath.
@@ -328,7 +334,7 @@ PlanResult planRobust(const PreparedMapData& map, const PlanRequest& request,
       res.failed_tracks.push_back({final_path, StatusCode::InvalidPath,
                                    "HPPM assembly failed the exact segment check; the "
                                    "shortened roadmap corridor is used instead"});
-      final_path = roadmap->corridor;
+      final_path = shortenPath(roadmap->corridor, index, stop);
     }
   }
   final_path.front() = a;
