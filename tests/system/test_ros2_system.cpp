@@ -195,16 +195,27 @@ TEST(Ros2System, MapInGetPlanGoodAndBadRequestsPathsOut) {
       {at(-0.6, 0.6, 3.0), at(0.6, -0.6, 0.0)},
       {at(0.5, 2.0), at(-0.5, -2.0, M_PI / 2)},
   };
+  std::vector<PathOut> replies;
   for (const auto& [s, g] : good) {
     auto r = node.call(s, g, 0.0F);
     ASSERT_TRUE(r) << "no reply; log:\n" << server.log();
     SCOPED_TRACE("from (" + std::to_string(s.x) + ", " + std::to_string(s.y) + ")");
     expectValidPlan(*r, s, g, true, checker);
+    replies.push_back(std::move(*r));
   }
-  // Every successful plan also went out on /plan, in order.
+  // Every successful plan also went out on /plan, in order: the reply's poses, and valid on
+  // the grid as read from /plan.
   const auto plans = node.awaitPlans(good.size(), 10s);
   ASSERT_EQ(plans.size(), good.size());
-  EXPECT_EQ(plans.back().poses.back().x, good.back().second.x);
+  for (std::size_t i = 0; i < plans.size(); ++i) {
+    SCOPED_TRACE("plan " + std::to_string(i) + " on /plan");
+    expectValidPlan(plans[i], good[i].first, good[i].second, true, checker);
+    ASSERT_EQ(plans[i].poses.size(), replies[i].poses.size());
+    for (std::size_t k = 0; k < plans[i].poses.size(); ++k) {
+      EXPECT_EQ(plans[i].poses[k].x, replies[i].poses[k].x);
+      EXPECT_EQ(plans[i].poses[k].y, replies[i].poses[k].y);
+    }
+  }
 
   // A goal inside a pillar (centre (0, 0)): moved to the nearest free point within the
   // tolerance, keeping its orientation; without tolerance, refused.
@@ -248,7 +259,11 @@ TEST(Ros2System, MapInGetPlanGoodAndBadRequestsPathsOut) {
     EXPECT_NE(server.log().find(b.reason), std::string::npos) << b.reason;
   }
   EXPECT_NE(server.log().find("no map received on /map yet"), std::string::npos);
-  EXPECT_EQ(node.takePlans().size(), 1u);  // the tolerance plan only
+  const auto rest = node.takePlans();  // the tolerance plan only
+  ASSERT_EQ(rest.size(), 1u);
+  expectValidPlan(rest[0], at(-2.0, -0.5), pillar, false, checker);
+  EXPECT_EQ(rest[0].poses.back().x, moved->poses.back().x);
+  EXPECT_EQ(rest[0].poses.back().y, moved->poses.back().y);
   EXPECT_EQ(server.stop(), 0) << server.log();
 }
 
