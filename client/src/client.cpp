@@ -6,11 +6,15 @@
 #include <map>
 #include <mutex>
 #include <optional>
+#include <random>
+#include <set>
 #include <thread>
 #include <unordered_map>
 #include <utility>
 
 #include "hppm/common/map_id.hpp"
+#include "hppm/common/path_validator.hpp"
+#include "hppm/common/planner.hpp"
 #include "hppm/dds/entities.hpp"
 
 namespace hppm::client {
@@ -60,6 +64,8 @@ ServerInfo toInfo(const dds::ServerStatusMsg& m) {
   s.latency_p90_ms = m.latency_p90_ms;
   s.latency_p99_ms = m.latency_p99_ms;
   s.shutting_down = m.shutting_down;
+  s.in_flight = m.in_flight;
+  for (const auto& h : m.maps) s.maps.push_back({h.map_id, h.version, h.digest});
   return s;
 }
 
@@ -68,6 +74,11 @@ constexpr std::intptr_t kWake = 0;
 constexpr std::intptr_t kReplies = 1;
 constexpr std::intptr_t kAcks = 2;
 constexpr std::intptr_t kStatus = 3;
+constexpr std::intptr_t kRegistry = 4;
+// Versions of one map id whose entries the client keeps for checking replies.
+constexpr std::size_t kVersionsKept = 4;
+// Upload tries when a server already holds the version with other content.
+constexpr int kUploadTries = 4;
 
 }  // namespace
 
@@ -75,10 +86,27 @@ struct Client::Impl {
   struct Pending {
     dds::PlanRequestMsg request;
     bool sent = false;
-    std::uint64_t generation = 0;  // server generation it was sent to
+    std::string server;            // server_id it was sent to
+    std::uint64_t server_pub = 0;  // that server's status writer (its incarnation)
     Clock::time_point deadline;
     std::chrono::milliseconds timeout{0};
     std::function<void(PlanResult)> done;
+    // An ok reply whose map entry has not arrived yet (checked when it does).
+    std::optional<dds::PlanReplyMsg> parked;
+    std::string lost_note;  // why it was resent, for a later timeout message
+  };
+
+  struct Server {
+    dds::ServerStatusMsg status;
+    std::uint64_t publisher = 0;  // status writer's instance handle: the process
+    std::optional<dds::ClientId> participant;
+    bool alive = true;
+    std::size_t outstanding = 0;  // this client's requests it has not answered
+  };
+
+  struct Entry {
+    dds::MapEntryMsg msg;
+    std::shared_ptr<const common::PreparedMap> prepared;  // built on first check
   };
 
   ClientOptions options;
@@ -88,44 +116,43 @@ struct Client::Impl {
   dds::Reader<dds::PlanReplyMsg> reply_reader;
   dds::Reader<dds::MapUploadAckMsg> ack_reader;
   dds::Reader<dds::ServerStatusMsg> status_reader;
+  dds::Reader<dds::MapEntryMsg> registry_reader;
   dds::GuardCondition wake;
   dds::WaitSet waitset;
   dds::ClientId id{};
 
   std::atomic<std::uint64_t> next_seq{1};
   std::atomic<bool> stopping{false};
+  std::atomic<std::uint64_t> dropped{0};
+  std::atomic<std::uint64_t> resent{0};
   std::thread receiver;
 
   mutable std::mutex mutex;
-  std::condition_variable changed;  // connection state, acks, status
-  bool alive = false;
+  std::condition_variable changed;  // connection state, acks, status, registry
+  bool alive = false;               // at least one usable server
   std::uint64_t generation = 0;
-  std::optional<dds::ServerStatusMsg> status;
-  std::uint64_t status_samples = 0;  // status samples received so far
-  std::uint64_t status_publisher = 0;
-  std::uint64_t connected_publisher = 0;  // status writer of the server we are connected to
+  std::uint64_t status_samples = 0;
+  std::map<std::string, Server> servers;
+  std::set<std::string> usable;  // alive, not stopping, both directions matched
   std::unordered_map<std::uint64_t, Pending> pending;
-  std::unordered_map<std::uint64_t, std::optional<dds::MapUploadAckMsg>> acks;
-
-  // Map registry: created on first use, read by the calling threads (under registry_mutex).
-  std::mutex registry_mutex;
-  std::optional<dds::Reader<dds::MapEntryMsg>> registry_reader;
-  std::map<std::string, dds::MapEntryMsg> registry;
-  std::uint64_t registry_generation = 0;
-  std::uint64_t registry_status_mark = 0;  // status_samples when the registry reader was made
-  std::map<std::string, std::uint32_t> uploaded;  // acked uploads of this client: id -> version
+  std::unordered_map<std::uint64_t, std::vector<dds::MapUploadAckMsg>> acks;
+  std::unordered_map<std::uint64_t, dds::ClientId> reply_writers;  // handle -> participant
+  std::map<std::string, std::map<std::uint32_t, Entry>> registry;
+  std::map<std::string, std::uint32_t> uploaded;  // acked uploads of this client
+  std::uint64_t rr = 0;                           // tie-break among equally loaded servers
 
   Impl(ClientOptions o, dds::Participant p, dds::Writer<dds::PlanRequestMsg> rw,
-       dds::Writer<dds::MapUploadMsg> uw, dds::Reader<dds::PlanReplyMsg> rr,
+       dds::Writer<dds::MapUploadMsg> uw, dds::Reader<dds::PlanReplyMsg> rr_,
        dds::Reader<dds::MapUploadAckMsg> ar, dds::Reader<dds::ServerStatusMsg> sr,
-       dds::GuardCondition g, dds::WaitSet ws)
-      : options(o),
+       dds::Reader<dds::MapEntryMsg> reg, dds::GuardCondition g, dds::WaitSet ws)
+      : options(std::move(o)),
         participant(std::move(p)),
         request_writer(std::move(rw)),
         upload_writer(std::move(uw)),
-        reply_reader(std::move(rr)),
+        reply_reader(std::move(rr_)),
         ack_reader(std::move(ar)),
         status_reader(std::move(sr)),
+        registry_reader(std::move(reg)),
         wake(std::move(g)),
         waitset(std::move(ws)) {
     id = request_writer.guid();
@@ -146,18 +173,36 @@ struct Client::Impl {
     changed.notify_all();
   }
 
+  void event(const ServerEvent& e) noexcept {
+    if (!options.on_server_event) return;
+    try {
+      options.on_server_event(e);
+    } catch (...) {  // NOLINT(bugprone-empty-catch): documented: dropped
+    }
+  }
+
   // ---- receive thread --------------------------------------------------------------------
 
   void run() noexcept {
+    auto next_poll = Clock::now();
     while (!stopping) {
       waitset.wait(nextWait());
       wake.reset();
       try {
-        takeStatus();
-        takeReplies();
+        std::vector<std::pair<Pending, PlanResult>> done;
+        std::vector<ServerEvent> events;
+        takeRegistry(done);
+        takeStatus(events, done);
+        takeReplies(done);
         takeAcks();
-        updateConnection();
-        expire();
+        if (Clock::now() >= next_poll) {  // matching: polled, it has no sample to wake us
+          updateUsable();
+          next_poll = Clock::now() + 20ms;
+        }
+        sendUnsent(done);
+        expire(done);
+        for (auto& e : events) event(e);
+        for (auto& [p, r] : done) deliver(p.done, std::move(r));
       } catch (...) {
         // Only std::bad_alloc can get here; keep the thread alive and try again.
         std::this_thread::sleep_for(10ms);
@@ -166,8 +211,6 @@ struct Client::Impl {
   }
 
   std::chrono::nanoseconds nextWait() {
-    // Wake at least every 20 ms to poll liveliness / matching (no status condition needed),
-    // earlier when a pending deadline is due.
     auto wait = std::chrono::nanoseconds(20ms);
     const auto now = Clock::now();
     std::lock_guard lock(mutex);
@@ -177,37 +220,353 @@ struct Client::Impl {
     return wait;
   }
 
-  void takeStatus() {
-    auto samples = status_reader.take();
-    if (samples.empty()) return;
-    std::lock_guard lock(mutex);
-    for (auto& s : samples) {
-      if (!s.status) continue;  // malformed status: ignore
-      status = std::move(s.msg);
-      status_publisher = s.publication_handle;
-      ++status_samples;
+  // The server's requests (sent, unanswered) are resent elsewhere or fail. Under the mutex.
+  ServerEvent loseLocked(const std::string& sid, ServerEvent::Kind kind, const std::string& why,
+                         std::vector<std::pair<Pending, PlanResult>>& done) {
+    ServerEvent e;
+    e.kind = kind;
+    e.server_id = sid;
+    e.reason = why;
+    usable.erase(sid);
+    alive = !usable.empty();
+    bool other = false;
+    for (const auto& u : usable) other = other || u != sid;
+    for (auto it = pending.begin(); it != pending.end();) {
+      Pending& p = it->second;
+      if (!p.sent || p.server != sid) {
+        ++it;
+        continue;
+      }
+      ++e.requests_outstanding;
+      if (options.failover && other) {
+        p.sent = false;  // sendUnsent() picks another server
+        p.lost_note = "server '" + sid + "' " + why + ", resent";
+        ++e.requests_resent;
+        ++resent;
+        ++it;
+        continue;
+      }
+      done.emplace_back(std::move(p),
+                        failure(StatusCode::ShuttingDown,
+                                "server lost (" + why + ") before replying: '" + sid + "'" +
+                                    (options.failover ? ", no other server" : "")));
+      it = pending.erase(it);
     }
+    auto s = servers.find(sid);
+    if (s != servers.end()) s->second.outstanding = 0;
+    return e;
+  }
+
+  void takeStatus(std::vector<ServerEvent>& events,
+                  std::vector<std::pair<Pending, PlanResult>>& done) {
+    auto samples = status_reader.take(64);
+    if (samples.empty()) return;
+    std::vector<std::pair<std::uint64_t, std::optional<dds::ClientId>>> who;
+    for (const auto& s : samples) {
+      if (s.valid_data) who.emplace_back(s.publication_handle, std::nullopt);
+    }
+    for (auto& [h, p] : who) p = status_reader.writerParticipant(h);
+    std::lock_guard lock(mutex);
+    std::size_t w = 0;
+    for (auto& s : samples) {
+      const std::string sid = s.msg.server_id;
+      auto it = servers.find(sid);
+      if (!s.valid_data) {
+        if (!s.instance_alive && it != servers.end() && it->second.alive) {
+          it->second.alive = false;
+          events.push_back(
+              loseLocked(sid, ServerEvent::Kind::Lost, "liveliness expired or stopped", done));
+        }
+        continue;
+      }
+      const auto participant_key = who[w++].second;
+      if (!s.status) continue;  // malformed status: ignore
+      ++status_samples;
+      if (it == servers.end()) {
+        it = servers.emplace(sid, Server{}).first;
+        it->second.publisher = s.publication_handle;
+        events.push_back({ServerEvent::Kind::Joined, sid, "", 0, 0});
+      } else if (it->second.publisher != s.publication_handle) {
+        // A new process under the same id: the old one's requests are lost.
+        events.push_back(
+            loseLocked(sid, ServerEvent::Kind::Restarted, "restarted (new process)", done));
+        it->second.publisher = s.publication_handle;
+        it->second.alive = true;
+      } else if (!it->second.alive) {
+        it->second.alive = true;
+        events.push_back({ServerEvent::Kind::Joined, sid, "", 0, 0});
+      }
+      it->second.status = std::move(s.msg);
+      if (participant_key) it->second.participant = participant_key;
+      if (it->second.status.shutting_down) usable.erase(sid);
+    }
+    alive = !usable.empty();
     changed.notify_all();
   }
 
-  void takeReplies() {
-    for (auto& r : reply_reader.take(256)) complete(std::move(r));
+  // Which servers can take a request now: alive, not stopping, its request reader matched
+  // to our writer and its reply writer to our reader.
+  void updateUsable() {
+    const auto readers = request_writer.matchedReaderParticipants();
+    const auto writers = reply_reader.matchedWriterParticipants();
+    auto has = [](const std::vector<dds::ClientId>& v, const dds::ClientId& x) {
+      return std::find(v.begin(), v.end(), x) != v.end();
+    };
+    std::lock_guard lock(mutex);
+    const bool was = alive;
+    const std::size_t before = usable.size();
+    for (auto& [sid, s] : servers) {
+      const bool ok = s.alive && !s.status.shutting_down && s.participant &&
+                      has(readers, *s.participant) && has(writers, *s.participant);
+      if (ok && !usable.count(sid)) {
+        usable.insert(sid);
+        ++generation;
+      } else if (!ok) {
+        usable.erase(sid);
+      }
+    }
+    alive = !usable.empty();
+    if (was != alive || before != usable.size()) changed.notify_all();
   }
 
-  void complete(dds::Received<dds::PlanReplyMsg> r) {
-    std::function<void(PlanResult)> done;
+  // The newest version of `map_id` any usable server lists (0 = none lists it).
+  std::uint32_t newestListedLocked(const std::string& map_id) const {
+    std::uint32_t v = 0;
+    for (const auto& sid : usable) {
+      for (const auto& h : servers.at(sid).status.maps) {
+        if (h.map_id == map_id) v = std::max(v, h.version);
+      }
+    }
+    return v;
+  }
+
+  // Chooses the server for a request: the least loaded usable server that lists the map at
+  // the wanted version; when none does, the least loaded usable one (it answers why).
+  // Load = (its queue + running jobs + our unanswered requests there) / workers.
+  const std::string* chooseLocked(const std::string& map_id, std::uint32_t version) {
+    const std::uint32_t want = version != 0 ? version : newestListedLocked(map_id);
+    const std::string* best = nullptr;
+    double best_load = 0.0;
+    bool best_holds = false;
+    const std::size_t n = usable.size();
+    std::size_t k = 0;
+    for (const auto& sid : usable) {
+      const Server& s = servers.at(sid);
+      bool holds = false;
+      for (const auto& h : s.status.maps) {
+        holds = holds || (h.map_id == map_id && (want == 0 || h.version == want));
+      }
+      const double load =
+          (static_cast<double>(s.status.queue_depth) + s.status.in_flight + s.outstanding) /
+          std::max<std::uint32_t>(1, s.status.workers);
+      // Ties rotate (rr) so that equally loaded servers share the work.
+      const bool better =
+          best == nullptr || (holds && !best_holds) ||
+          (holds == best_holds && (load < best_load || (load == best_load && (k + rr) % n == 0)));
+      if (better) {
+        best = &sid;
+        best_load = load;
+        best_holds = holds;
+      }
+      ++k;
+    }
+    ++rr;
+    return best;
+  }
+
+  void sendUnsent(std::vector<std::pair<Pending, PlanResult>>& done) {
+    std::vector<dds::PlanRequestMsg> to_send;
     {
       std::lock_guard lock(mutex);
-      auto it = pending.find(r.msg.seq);
-      if (it == pending.end() || !it->second.sent) return;  // late or duplicate: dropped
-      done = std::move(it->second.done);
-      pending.erase(it);
+      if (usable.empty()) return;
+      for (auto& [seq, p] : pending) {
+        if (p.sent) continue;
+        const std::string* sid = chooseLocked(p.request.map_id, p.request.map_version);
+        if (sid == nullptr) break;
+        assignLocked(p, *sid);
+        to_send.push_back(p.request);
+      }
+    }
+    for (auto& r : to_send) send(r, done);
+  }
+
+  void assignLocked(Pending& p, const std::string& sid) {
+    Server& s = servers.at(sid);
+    p.sent = true;
+    p.server = sid;
+    p.server_pub = s.publisher;
+    p.request.target_server = sid;
+    ++s.outstanding;
+  }
+
+  void answeredLocked(const Pending& p) {
+    auto s = servers.find(p.server);
+    if (s != servers.end() && s->second.publisher == p.server_pub && s->second.outstanding > 0) {
+      --s->second.outstanding;
+    }
+  }
+
+  void takeReplies(std::vector<std::pair<Pending, PlanResult>>& done) {
+    auto replies = reply_reader.take(256);
+    if (replies.empty()) return;
+    // Which participant wrote each reply (cached per writer).
+    std::vector<std::optional<dds::ClientId>> from(replies.size());
+    for (std::size_t i = 0; i < replies.size(); ++i) {
+      const std::uint64_t h = replies[i].publication_handle;
+      {
+        std::lock_guard lock(mutex);
+        auto c = reply_writers.find(h);
+        if (c != reply_writers.end()) {
+          from[i] = c->second;
+          continue;
+        }
+      }
+      from[i] = reply_reader.writerParticipant(h);
+      if (from[i]) {
+        std::lock_guard lock(mutex);
+        if (reply_writers.size() > 4096) reply_writers.clear();
+        reply_writers[h] = *from[i];
+      }
+    }
+    for (std::size_t i = 0; i < replies.size(); ++i) complete(std::move(replies[i]), from[i], done);
+  }
+
+  // One reply: accepted only for a request in flight, from the participant of the server
+  // it went to, for the map asked for; an ok path is checked against the map entry.
+  void complete(dds::Received<dds::PlanReplyMsg> r, const std::optional<dds::ClientId>& from,
+                std::vector<std::pair<Pending, PlanResult>>& done) {
+    std::unique_lock lock(mutex);
+    auto it = pending.find(r.msg.seq);
+    if (it == pending.end() || !it->second.sent) {
+      ++dropped;  // late, duplicate, or for no request of ours
+      return;
+    }
+    Pending& p = it->second;
+    auto s = servers.find(p.server);
+    if (!from || s == servers.end() || !s->second.participant || *from != *s->second.participant) {
+      ++dropped;  // not from the server the request went to: forged or stray
+      return;
     }
     if (!r.status) {
-      deliver(done, failure(StatusCode::Internal, "malformed reply: " + r.status.toString()));
-    } else {
-      deliver(done, std::move(r.msg.result));
+      answeredLocked(p);
+      done.emplace_back(std::move(p),
+                        failure(StatusCode::Internal, "malformed reply: " + r.status.toString()));
+      pending.erase(it);
+      return;
     }
+    if (r.msg.map_id != p.request.map_id ||
+        (p.request.map_version != 0 && r.msg.map_version != p.request.map_version &&
+         r.msg.result.status == StatusCode::Ok)) {
+      ++dropped;
+      return;
+    }
+    if (r.msg.result.status == StatusCode::ShuttingDown && options.failover) {
+      // The server is stopping: another one can take it.
+      usable.erase(p.server);
+      bool other = !usable.empty();
+      if (other) {
+        answeredLocked(p);
+        p.sent = false;
+        p.lost_note = "server '" + p.server + "' shutting down, resent";
+        ++resent;
+        return;
+      }
+    }
+    if (r.msg.result.status == StatusCode::Ok && options.verify_paths) {
+      const std::uint64_t seq = r.msg.seq;
+      p.parked = std::move(r.msg);
+      lock.unlock();
+      checkParked(seq, done);
+      return;
+    }
+    answeredLocked(p);
+    done.emplace_back(std::move(p), std::move(r.msg.result));
+    pending.erase(it);
+  }
+
+  // The prepared map of (id, version) from the registry; null when not held yet.
+  std::shared_ptr<const common::PreparedMap> preparedLocked(const std::string& map_id,
+                                                            std::uint32_t version) {
+    auto m = registry.find(map_id);
+    if (m == registry.end()) return nullptr;
+    auto v = m->second.find(version);
+    if (v == m->second.end()) return nullptr;
+    if (!v->second.prepared) {
+      auto built = common::PreparedMap::build(v->second.msg.map);
+      if (!built) return nullptr;
+      v->second.prepared = built.value();
+    }
+    return v->second.prepared;
+  }
+
+  bool gridCoverLocked(const std::string& map_id, std::uint32_t version) const {
+    auto m = registry.find(map_id);
+    if (m == registry.end()) return false;
+    auto v = m->second.find(version);
+    return v != m->second.end() && v->second.msg.grid_cover;
+  }
+
+  // A grid map's path (the grid is not on the wire): its ends and that it stays inside the
+  // bounds; its clearance is the server's grid check.
+  static Status checkEnds(const common::Map& map, const common::Polyline& path, common::Vec2 a,
+                          common::Vec2 b) {
+    if (path.size() < 2) return {StatusCode::InvalidPath, "fewer than 2 vertices"};
+    if (!(path.front() == a) || !(path.back() == b)) {
+      return {StatusCode::InvalidPath, "does not run from the query's start to its goal"};
+    }
+    for (std::size_t i = 0; i < path.size(); ++i) {
+      if (!map.bounds.contains(path[i])) {
+        return {StatusCode::InvalidPath, "vertex " + std::to_string(i) + " outside the bounds"};
+      }
+    }
+    return {};
+  }
+
+  // Completes a parked ok reply once its map entry is held: the path is checked on it.
+  void checkParked(std::uint64_t seq, std::vector<std::pair<Pending, PlanResult>>& done) {
+    std::lock_guard lock(mutex);
+    auto it = pending.find(seq);
+    if (it == pending.end() || !it->second.parked) return;
+    Pending& p = it->second;
+    const dds::PlanReplyMsg& reply = *p.parked;
+    auto map = preparedLocked(reply.map_id, reply.map_version);
+    if (!map) return;  // waits for the registry (or its deadline)
+    PlanResult result = std::move(p.parked->result);
+    p.parked.reset();
+    if (Status st = gridCoverLocked(reply.map_id, reply.map_version)
+                        ? checkEnds(map->map(), result.path, p.request.request.start,
+                                    p.request.request.goal)
+                        : common::validatePath(*map, result.path, p.request.request.start,
+                                               p.request.request.goal);
+        !st) {
+      result = failure(StatusCode::InvalidPath,
+                       "client check: the path does not hold on map '" + p.request.map_id + "' v" +
+                           std::to_string(reply.map_version) + ": " + st.message());
+    }
+    answeredLocked(p);
+    done.emplace_back(std::move(p), std::move(result));
+    pending.erase(it);
+  }
+
+  void takeRegistry(std::vector<std::pair<Pending, PlanResult>>& done) {
+    auto entries = registry_reader.take(64);
+    if (entries.empty()) return;
+    std::vector<std::uint64_t> parked;
+    {
+      std::lock_guard lock(mutex);
+      for (auto& e : entries) {
+        if (!e.status) continue;
+        auto& versions = registry[e.msg.map.name];
+        // A restarted server without a store may number afresh: the newest sample wins.
+        versions[e.msg.version] = Entry{std::move(e.msg), nullptr};
+        while (versions.size() > kVersionsKept) versions.erase(versions.begin());
+      }
+      for (const auto& [seq, p] : pending) {
+        if (p.parked) parked.push_back(seq);
+      }
+      changed.notify_all();
+    }
+    for (auto seq : parked) checkParked(seq, done);
   }
 
   void takeAcks() {
@@ -220,100 +579,47 @@ struct Client::Impl {
       if (!a.status) {
         a.msg.status = Status(StatusCode::Internal, "malformed ack: " + a.status.toString());
       }
-      it->second = std::move(a.msg);
+      it->second.push_back(std::move(a.msg));
     }
     changed.notify_all();
   }
 
-  void updateConnection() {
-    std::vector<Pending> lost;
-    std::vector<Pending> to_send;
-    const char* why = nullptr;
-    const bool writers_alive = status_reader.aliveWriters() > 0 && reply_reader.aliveWriters() > 0;
-    const bool matched = request_writer.matchedReaders() > 0;
-    {
-      std::lock_guard lock(mutex);
-      const bool was_alive = alive;
-      // A status from another writer than the one we connected with: a new server process
-      // (the old one may not even be detected dead yet).
-      const bool restarted = was_alive && status && connected_publisher != 0 &&
-                             status_publisher != connected_publisher;
-      const bool now_alive = status.has_value() && writers_alive && matched;
-      if (restarted) why = "server restarted before replying";
-      if (was_alive && !now_alive) {
-        why = "server lost (liveliness expired) before replying";
-        // Require a fresh status sample from whichever server comes next.
-        status.reset();
-        status_publisher = 0;
-        connected_publisher = 0;
-      }
-      if (why != nullptr) {
-        for (auto it = pending.begin(); it != pending.end();) {
-          if (it->second.sent) {
-            lost.push_back(std::move(it->second));
-            it = pending.erase(it);
-          } else {
-            ++it;
-          }
-        }
-      }
-      if (now_alive && (!was_alive || restarted)) {
-        ++generation;
-        connected_publisher = status_publisher;
-        for (auto& [seq, p] : pending) {
-          if (!p.sent) {
-            p.sent = true;
-            p.generation = generation;
-            to_send.push_back(p);  // copy: the entry stays to receive the reply
-            to_send.back().done = nullptr;
-          }
-        }
-      }
-      alive = now_alive;
-      if (was_alive != now_alive || restarted) changed.notify_all();
-    }
-    if (!lost.empty()) {
-      // Replies that arrived with the loss notification still count.
-      takeReplies();
-      for (auto& p : lost) deliver(p.done, failure(StatusCode::ShuttingDown, why));
-    }
-    for (auto& p : to_send) send(p.request);
-  }
-
-  void expire() {
-    std::vector<Pending> due;
+  void expire(std::vector<std::pair<Pending, PlanResult>>& done) {
     const auto now = Clock::now();
-    {
-      std::lock_guard lock(mutex);
-      for (auto it = pending.begin(); it != pending.end();) {
-        if (it->second.deadline <= now) {
-          due.push_back(std::move(it->second));
-          it = pending.erase(it);
-        } else {
-          ++it;
-        }
+    std::lock_guard lock(mutex);
+    for (auto it = pending.begin(); it != pending.end();) {
+      Pending& p = it->second;
+      if (p.deadline > now) {
+        ++it;
+        continue;
       }
-    }
-    for (auto& p : due) {
-      deliver(p.done, p.sent ? failure(StatusCode::Timeout, "no reply within " + ms(p.timeout))
-                             : failure(StatusCode::Timeout,
-                                       "no hppm server available within " + ms(p.timeout)));
+      std::string why;
+      if (p.parked) {
+        why = "reply not verifiable within " + ms(p.timeout) + ": map '" + p.request.map_id +
+              "' v" + std::to_string(p.parked->map_version) + " is not in the registry";
+        done.emplace_back(std::move(p), failure(StatusCode::Internal, why));
+      } else {
+        why = p.sent ? "no reply within " + ms(p.timeout)
+                     : "no hppm server available within " + ms(p.timeout);
+        if (!p.lost_note.empty()) why += " (" + p.lost_note + ")";
+        done.emplace_back(std::move(p), failure(StatusCode::Timeout, why));
+      }
+      if (done.back().first.sent) answeredLocked(done.back().first);
+      it = pending.erase(it);
     }
   }
 
   // Writes a request; on failure completes it with the write's status.
-  void send(const dds::PlanRequestMsg& request) {
+  void send(const dds::PlanRequestMsg& request, std::vector<std::pair<Pending, PlanResult>>& done) {
     Status s = request_writer.write(request);
     if (s) return;
-    std::function<void(PlanResult)> done;
-    {
-      std::lock_guard lock(mutex);
-      auto it = pending.find(request.seq);
-      if (it == pending.end()) return;
-      done = std::move(it->second.done);
-      pending.erase(it);
-    }
-    deliver(done, failure(s.code(), "sending the request: " + s.message()));
+    std::lock_guard lock(mutex);
+    auto it = pending.find(request.seq);
+    if (it == pending.end()) return;
+    answeredLocked(it->second);
+    done.emplace_back(std::move(it->second),
+                      failure(s.code(), "sending the request: " + s.message()));
+    pending.erase(it);
   }
 
   // ---- calls -------------------------------------------------------------------------------
@@ -334,19 +640,19 @@ struct Client::Impl {
       deliver(p.done, failure(s.code(), s.message()));
       return;
     }
-    bool send_now = false;
-    const dds::PlanRequestMsg request = p.request;
+    std::optional<dds::PlanRequestMsg> request;
     {
       std::lock_guard lock(mutex);
-      if (alive) {
-        p.sent = true;
-        p.generation = generation;
-        send_now = true;
+      if (const std::string* sid = chooseLocked(q.map_id, q.map_version)) {
+        assignLocked(p, *sid);
+        request = p.request;
       }
-      pending.emplace(request.seq, std::move(p));
+      pending.emplace(p.request.seq, std::move(p));
     }
-    if (send_now) {
-      send(request);
+    if (request) {
+      std::vector<std::pair<Pending, PlanResult>> failed;
+      send(*request, failed);
+      for (auto& [f, r] : failed) deliver(f.done, std::move(r));
     } else {
       wake.trigger();  // the receive thread recomputes its wait and sends on connection
     }
@@ -355,6 +661,47 @@ struct Client::Impl {
   bool waitAlive(Clock::time_point deadline) {
     std::unique_lock lock(mutex);
     return changed.wait_until(lock, deadline, [&] { return alive || stopping; }) && alive;
+  }
+
+  // Whether every map the usable servers list is in the registry at that version, and
+  // every map this client uploaded at least at its acknowledged version.
+  bool registryCompleteLocked() const {
+    for (const auto& sid : usable) {
+      for (const auto& h : servers.at(sid).status.maps) {
+        auto m = registry.find(h.map_id);
+        if (m == registry.end() || !m->second.count(h.version)) return false;
+      }
+    }
+    for (const auto& [name, version] : uploaded) {
+      auto m = registry.find(name);
+      if (m == registry.end() || m->second.rbegin()->first < version) return false;
+    }
+    return true;
+  }
+
+  // The newest version of each map some usable server lists (all entries when no status
+  // lists maps: a stand-in server).
+  std::vector<std::pair<std::string, const dds::MapEntryMsg*>> listedLocked() const {
+    std::map<std::string, std::uint32_t> listed;
+    bool any_list = false;
+    for (const auto& sid : usable) {
+      const auto& st = servers.at(sid).status;
+      any_list = any_list || !st.maps.empty() || st.maps_held == 0;
+      for (const auto& h : st.maps) listed[h.map_id] = std::max(listed[h.map_id], h.version);
+    }
+    std::vector<std::pair<std::string, const dds::MapEntryMsg*>> out;
+    for (const auto& [name, versions] : registry) {
+      if (versions.empty()) continue;
+      if (!any_list) {
+        out.emplace_back(name, &versions.rbegin()->second.msg);
+        continue;
+      }
+      auto l = listed.find(name);
+      if (l == listed.end()) continue;
+      auto v = versions.find(l->second);
+      out.emplace_back(name, v != versions.end() ? &v->second.msg : &versions.rbegin()->second.msg);
+    }
+    return out;
   }
 };
 
@@ -376,8 +723,12 @@ Result<Client> Client::create(ClientOptions options) {
   if (!reply_reader) return reply_reader.status();
   auto ack_reader = dds::Reader<dds::MapUploadAckMsg>::create(p, mine);
   if (!ack_reader) return ack_reader.status();
-  auto status_reader = dds::Reader<dds::ServerStatusMsg>::create(p);
+  dds::ReaderOptions states;
+  states.instance_states = true;
+  auto status_reader = dds::Reader<dds::ServerStatusMsg>::create(p, states);
   if (!status_reader) return status_reader.status();
+  auto registry_reader = dds::Reader<dds::MapEntryMsg>::create(p);
+  if (!registry_reader) return registry_reader.status();
   auto guard = dds::GuardCondition::create(p);
   if (!guard) return guard.status();
   auto ws = dds::WaitSet::create(p);
@@ -385,14 +736,15 @@ Result<Client> Client::create(ClientOptions options) {
   for (Status s :
        {ws.value().attach(guard.value(), kWake), ws.value().attach(reply_reader.value(), kReplies),
         ws.value().attach(ack_reader.value(), kAcks),
-        ws.value().attach(status_reader.value(), kStatus)}) {
+        ws.value().attach(status_reader.value(), kStatus),
+        ws.value().attach(registry_reader.value(), kRegistry)}) {
     if (!s) return s;
   }
   auto impl = std::make_unique<Impl>(
-      options, std::move(participant).value(), std::move(request_writer).value(),
+      std::move(options), std::move(participant).value(), std::move(request_writer).value(),
       std::move(upload_writer).value(), std::move(reply_reader).value(),
-      std::move(ack_reader).value(), std::move(status_reader).value(), std::move(guard).value(),
-      std::move(ws).value());
+      std::move(ack_reader).value(), std::move(status_reader).value(),
+      std::move(registry_reader).value(), std::move(guard).value(), std::move(ws).value());
   Impl* raw = impl.get();
   impl->receiver = std::thread([raw] { raw->run(); });
   return Client(std::move(impl));
@@ -420,6 +772,24 @@ std::uint64_t Client::serverGeneration() const {
   return impl_->generation;
 }
 
+std::vector<ServerInfo> Client::servers() const {
+  std::lock_guard lock(impl_->mutex);
+  std::vector<ServerInfo> out;
+  for (const auto& [sid, s] : impl_->servers) {
+    out.push_back(toInfo(s.status));
+    out.back().alive = s.alive;
+  }
+  return out;
+}
+
+std::uint64_t Client::droppedReplies() const {
+  return impl_->dropped.load();
+}
+
+std::uint64_t Client::resentRequests() const {
+  return impl_->resent.load();
+}
+
 Result<std::uint32_t> Client::uploadMap(const common::Map& map) {
   return uploadMap(map, impl_->options.default_timeout);
 }
@@ -438,34 +808,109 @@ Result<std::uint32_t> Client::uploadMap(const common::Map& map, std::chrono::mil
     }
     std::this_thread::sleep_for(2ms);
   }
-  dds::MapUploadMsg msg;
-  msg.client_id = m.id;
-  msg.seq = m.next_seq++;
-  msg.version = 0;
-  msg.map = map;
+  // The version: the newest any server lists (or this client holds) + 1.
+  std::uint32_t version = 0;
   {
     std::lock_guard lock(m.mutex);
-    m.acks.emplace(msg.seq, std::nullopt);
+    version = m.newestListedLocked(map.name);
+    auto r = m.registry.find(map.name);
+    if (r != m.registry.end() && !r->second.empty()) {
+      version = std::max(version, r->second.rbegin()->first);
+    }
+    auto u = m.uploaded.find(map.name);
+    if (u != m.uploaded.end()) version = std::max(version, u->second);
   }
-  if (Status s = m.upload_writer.write(msg); !s) {
-    std::lock_guard lock(m.mutex);
+  std::mt19937 jitter(static_cast<std::uint32_t>(m.next_seq.load()));
+  Status last;
+  for (int attempt = 0; attempt < kUploadTries; ++attempt) {
+    if (version == UINT32_MAX) {
+      return Status(StatusCode::MapVersionMismatch, "version: no newer version possible");
+    }
+    ++version;
+    dds::MapUploadMsg msg;
+    msg.client_id = m.id;
+    msg.seq = m.next_seq++;
+    msg.version = version;
+    msg.map = map;
+    std::set<std::string> targets;
+    {
+      std::lock_guard lock(m.mutex);
+      targets = m.usable;
+      m.acks.emplace(msg.seq, std::vector<dds::MapUploadAckMsg>{});
+    }
+    if (Status s = m.upload_writer.write(msg); !s) {
+      std::lock_guard lock(m.mutex);
+      m.acks.erase(msg.seq);
+      return s;
+    }
+    // Wait for an ack from every target that is still usable (at least one ack).
+    std::unique_lock lock(m.mutex);
+    auto complete = [&] {
+      if (m.stopping) return true;
+      const auto& got = m.acks[msg.seq];
+      std::set<std::string> from;
+      for (const auto& a : got) from.insert(a.server_id);
+      for (const auto& t : targets) {
+        if (m.usable.count(t) && !from.count(t)) return false;
+      }
+      return !got.empty();
+    };
+    m.changed.wait_until(lock, deadline, complete);
+    const bool all = complete();
+    std::vector<dds::MapUploadAckMsg> got = std::move(m.acks[msg.seq]);
     m.acks.erase(msg.seq);
-    return s;
-  }
-  std::unique_lock lock(m.mutex);
-  m.changed.wait_until(lock, deadline, [&] { return m.stopping || m.acks[msg.seq].has_value(); });
-  std::optional<dds::MapUploadAckMsg> ack = std::move(m.acks[msg.seq]);
-  m.acks.erase(msg.seq);
-  lock.unlock();
-  if (!ack) {
+    lock.unlock();
     if (m.stopping) return Status(StatusCode::Cancelled, "client destroyed");
-    return Status(StatusCode::Timeout, "no upload acknowledgement within " + ms(timeout));
+    if (got.empty()) {
+      return Status(StatusCode::Timeout, "no upload acknowledgement within " + ms(timeout));
+    }
+    bool mismatch = false;
+    std::uint32_t newest = 0;
+    std::optional<Status> refused;
+    std::uint32_t agreed = 0;
+    bool agree = true;
+    for (const auto& a : got) {
+      if (!a.status) {
+        if (a.status.code() == StatusCode::MapVersionMismatch) {
+          mismatch = true;
+          newest = std::max(newest, a.version);
+          last = a.status;
+        } else if (!refused) {
+          refused = a.status;
+        }
+        continue;
+      }
+      if (agreed != 0 && a.version != agreed) agree = false;
+      agreed = a.version;
+    }
+    if (refused) return *refused;
+    if (!mismatch && agree && all) {
+      std::lock_guard ulock(m.mutex);
+      m.uploaded[map.name] = agreed;
+      return agreed;
+    }
+    if (!mismatch && agree) {
+      std::string missing;
+      lock.lock();
+      for (const auto& t : targets) {
+        bool acked = false;
+        for (const auto& a : got) acked = acked || a.server_id == t;
+        if (!acked && m.usable.count(t)) missing += (missing.empty() ? "'" : ", '") + t + "'";
+      }
+      lock.unlock();
+      return Status(StatusCode::Timeout, "no upload acknowledgement from server " + missing +
+                                             " within " + ms(timeout) + " (others hold v" +
+                                             std::to_string(agreed) + ")");
+    }
+    // A server holds this version already (another uploader was first): next number.
+    version = std::max(version, newest);
+    if (Clock::now() >= deadline) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(1 + jitter() % 20));
   }
-  if (!ack->status) return ack->status;
-  lock.lock();
-  m.uploaded[ack->map_id] = ack->version;
-  lock.unlock();
-  return ack->version;
+  return last ? Status(StatusCode::MapVersionMismatch,
+                       "upload of map '" + map.name + "' kept meeting newer versions (" +
+                           std::to_string(kUploadTries) + " tries): " + last.message())
+              : Status(StatusCode::Timeout, "no upload acknowledgement within " + ms(timeout));
 }
 
 Result<std::vector<MapInfo>> Client::listMaps() {
@@ -478,51 +923,16 @@ Result<std::vector<MapInfo>> Client::listMaps(std::chrono::milliseconds timeout)
   if (!m.waitAlive(deadline)) {
     return Status(StatusCode::Timeout, "no hppm server available within " + ms(timeout));
   }
-  std::lock_guard registry_lock(m.registry_mutex);
-  if (!m.registry_reader) {
-    auto r = dds::Reader<dds::MapEntryMsg>::create(m.participant);
-    if (!r) return r.status();
-    m.registry_reader.emplace(std::move(r).value());
-    std::lock_guard lock(m.mutex);
-    m.registry_status_mark = m.status_samples;
-  }
-  // The registry is TRANSIENT_LOCAL: a new reader receives the held maps shortly after it
-  // matches. Complete means: matched, a status published after the reader appeared, as many
-  // maps as that status reports, and every map this client had acknowledged at its version.
-  for (;;) {
-    std::uint32_t expected = 0;
-    std::uint64_t generation = 0;
-    bool fresh_status = false;
-    {
-      std::lock_guard lock(m.mutex);
-      expected = m.status ? m.status->maps_held : 0;
-      generation = m.generation;
-      fresh_status = m.status_samples > m.registry_status_mark;
-    }
-    if (generation != m.registry_generation) {
-      m.registry.clear();  // entries of a previous server process
-      m.registry_generation = generation;
-      std::lock_guard lock(m.mutex);
-      m.uploaded.clear();  // a new server numbers versions afresh
-    }
-    for (auto& e : m.registry_reader->take(1024)) {
-      if (e.status) m.registry[e.msg.map.name] = std::move(e.msg);
-    }
-    bool complete =
-        fresh_status && m.registry_reader->matchedWriters() > 0 && m.registry.size() >= expected;
-    {
-      std::lock_guard lock(m.mutex);
-      for (const auto& [name, version] : m.uploaded) {
-        auto it = m.registry.find(name);
-        if (it == m.registry.end() || it->second.version < version) complete = false;
-      }
-    }
-    if (complete || Clock::now() >= deadline) break;
-    std::this_thread::sleep_for(2ms);
-  }
+  std::unique_lock lock(m.mutex);
+  // The registry is TRANSIENT_LOCAL: the held maps arrive shortly after matching. Complete
+  // means every map the servers list (their status) is there at that version.
+  const std::uint64_t mark = m.status_samples;
+  m.changed.wait_until(lock, deadline, [&] {
+    return m.stopping || (m.status_samples > mark && m.registryCompleteLocked());
+  });
   std::vector<MapInfo> out;
-  for (const auto& [name, e] : m.registry) {
-    out.push_back({name, e.version, e.map.bounds, e.map.robot_radius, e.map.circles.size()});
+  for (const auto& [name, e] : m.listedLocked()) {
+    out.push_back({name, e->version, e->map.bounds, e->map.robot_radius, e->map.circles.size()});
   }
   return out;
 }
@@ -534,12 +944,11 @@ Result<common::Map> Client::getMap(const std::string& map_id) {
 Result<common::Map> Client::getMap(const std::string& map_id, std::chrono::milliseconds timeout) {
   auto listed = listMaps(timeout);
   if (!listed) return listed.status();
-  std::lock_guard registry_lock(impl_->registry_mutex);
-  auto it = impl_->registry.find(map_id);
-  if (it == impl_->registry.end()) {
-    return Status(StatusCode::UnknownMap, "map_id: the server holds no map '" + map_id + "'");
+  std::lock_guard lock(impl_->mutex);
+  for (const auto& [name, e] : impl_->listedLocked()) {
+    if (name == map_id) return e->map;
   }
-  return it->second.map;
+  return Status(StatusCode::UnknownMap, "map_id: the server holds no map '" + map_id + "'");
 }
 
 PlanResult Client::plan(const PlanQuery& query) {
@@ -578,8 +987,9 @@ Result<ServerInfo> Client::serverStatus(std::chrono::milliseconds timeout) {
                                            ms(timeout));
   }
   std::lock_guard lock(impl_->mutex);
-  if (!impl_->status) return Status(StatusCode::Internal, "server status missing");
-  return toInfo(*impl_->status);
+  if (impl_->usable.empty()) return Status(StatusCode::Internal, "server status missing");
+  // The first usable server by id (servers() lists them all).
+  return toInfo(impl_->servers.at(*impl_->usable.begin()).status);
 }
 
 std::string Client::clientId() const {

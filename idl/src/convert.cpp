@@ -15,6 +15,7 @@ namespace hppm::dds {
 static_assert(hppm_idl_MAX_CIRCLES == common::kMaxWireCircles);
 static_assert(hppm_idl_MAX_PATH_POINTS == common::kMaxWirePathPoints);
 static_assert(hppm_idl_MAX_SUBMAPS == common::kMaxWireSubmaps);
+static_assert(hppm_idl_MAX_STATUS_MAPS == kMaxStatusMaps);
 static_assert(sizeof(hppm_idl_PlanRequest::map_id) == common::kMaxWireMapIdLength + 1);
 static_assert(sizeof(hppm_idl_MapUpload::map_id) == common::kMaxWireMapIdLength + 1);
 
@@ -196,7 +197,7 @@ Status toWire(const MapUploadAckMsg& msg, WireHolder<hppm_idl_MapUploadAck>& out
   out.sample.version = msg.version;
   out.sample.status = static_cast<std::uint16_t>(msg.status.code());
   putText(out.sample.message, msg.status.message());
-  return {};
+  return putString(out.sample.server_id, msg.server_id, "server_id");
 }
 
 Status fromWire(const hppm_idl_MapUploadAck& in, const Limits& /*limits*/, MapUploadAckMsg& out) {
@@ -209,18 +210,20 @@ Status fromWire(const hppm_idl_MapUploadAck& in, const Limits& /*limits*/, MapUp
   std::string message;
   if (Status s = getString(in.message, "message", message); !s) return s;
   out.status = Status(code, std::move(message));
-  return {};
+  return getString(in.server_id, "server_id", out.server_id);
 }
 
 // ---- MapEntry ---------------------------------------------------------------------------
 
 Status toWire(const MapEntryMsg& msg, WireHolder<hppm_idl_MapEntry>& out) {
   out.sample.version = msg.version;
+  out.sample.grid_cover = msg.grid_cover;
   return putMap(msg.map, out);
 }
 
 Status fromWire(const hppm_idl_MapEntry& in, const Limits& limits, MapEntryMsg& out) {
   out.version = in.version;
+  out.grid_cover = in.grid_cover;
   return getMap(in, limits, out.map);
 }
 
@@ -240,13 +243,15 @@ Status toWire(const PlanRequestMsg& msg, WireHolder<hppm_idl_PlanRequest>& out) 
   out.sample.options.obstacle_repulsion = o.obstacle_repulsion;
   out.sample.options.wall_repulsion = o.wall_repulsion;
   out.sample.options.initial_step = o.initial_step;
-  return {};
+  return putString(out.sample.target_server, msg.target_server, "target_server");
 }
 
 Status fromWire(const hppm_idl_PlanRequest& in, const Limits& limits, PlanRequestMsg& out) {
   out.client_id = getId(in.client_id);
   out.seq = in.seq;
   out.map_version = in.map_version;
+  // Read first: a server must know whether a malformed request is addressed to it.
+  if (Status s = getString(in.target_server, "target_server", out.target_server); !s) return s;
   if (Status s = getMapId(in.map_id, limits, "map_id", out.map_id); !s) return s;
   if (Status s = finitePoint(in.start, "start"); !s) return s;
   if (Status s = finitePoint(in.goal, "goal"); !s) return s;
@@ -384,6 +389,21 @@ Status toWire(const ServerStatusMsg& msg, WireHolder<hppm_idl_ServerStatus>& out
   w.latency_p99_ms = msg.latency_p99_ms;
   w.shutting_down = msg.shutting_down;
   putText(w.last_failure, msg.last_failure);
+  w.in_flight = msg.in_flight;
+  if (msg.maps.size() > hppm_idl_MAX_STATUS_MAPS) {
+    return tooLarge("maps", msg.maps.size(), hppm_idl_MAX_STATUS_MAPS);
+  }
+  out.held_maps.resize(msg.maps.size());
+  for (std::size_t i = 0; i < msg.maps.size(); ++i) {
+    if (Status s = putString(out.held_maps[i].map_id, msg.maps[i].map_id, "maps[].map_id"); !s) {
+      return s;
+    }
+    out.held_maps[i].version = msg.maps[i].version;
+    out.held_maps[i].digest = msg.maps[i].digest;
+  }
+  const auto n = static_cast<std::uint32_t>(out.held_maps.size());
+  w.maps = {n, n, out.held_maps.data(), false};
+  w.maps_listed_all = msg.maps_listed_all;
   return {};
 }
 
@@ -408,6 +428,15 @@ Status fromWire(const hppm_idl_ServerStatus& in, const Limits& /*limits*/, Serve
   out.latency_p99_ms = in.latency_p99_ms;
   out.shutting_down = in.shutting_down;
   if (Status s = getString(in.last_failure, "last_failure", out.last_failure); !s) return s;
+  out.in_flight = in.in_flight;
+  out.maps.resize(in.maps._length);
+  for (std::uint32_t i = 0; i < in.maps._length; ++i) {
+    const hppm_idl_HeldMap& h = in.maps._buffer[i];
+    if (Status s = getString(h.map_id, "maps[].map_id", out.maps[i].map_id); !s) return s;
+    out.maps[i].version = h.version;
+    out.maps[i].digest = h.digest;
+  }
+  out.maps_listed_all = in.maps_listed_all;
   return {};
 }
 

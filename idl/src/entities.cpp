@@ -2,6 +2,7 @@
 
 #include <dds/dds.h>
 
+#include <algorithm>
 #include <cstring>
 #include <string>
 #include <utility>
@@ -121,6 +122,7 @@ common::Result<Reader<M>> Reader<M>::create(const Participant& participant, Read
   using T = Traits<M>;
   Reader r;
   r.limits_ = options.limits;
+  r.instance_states_ = options.instance_states;
   r.topic_ = createTopic(participant, T::kKind, T::desc());
   if (r.topic_ < 0) return ddsError("dds_create_topic", r.topic_);
   if constexpr (T::kClientAddressed) {
@@ -146,6 +148,7 @@ Reader<M>::Reader(Reader&& other) noexcept
       reader_(std::exchange(other.reader_, 0)),
       read_condition_(std::exchange(other.read_condition_, 0)),
       limits_(other.limits_),
+      instance_states_(other.instance_states_),
       filter_client_(std::move(other.filter_client_)) {}
 
 template <typename M>
@@ -156,6 +159,7 @@ Reader<M>& Reader<M>::operator=(Reader&& other) noexcept {
     reader_ = std::exchange(other.reader_, 0);
     read_condition_ = std::exchange(other.read_condition_, 0);
     limits_ = other.limits_;
+    instance_states_ = other.instance_states_;
     filter_client_ = std::move(other.filter_client_);
   }
   return *this;
@@ -188,14 +192,38 @@ std::vector<Received<M>> Reader<M>::take(std::size_t max_samples) {
     const dds_return_t n = dds_take(reader_, samples, infos, want, static_cast<uint32_t>(want));
     if (n <= 0) break;
     for (dds_return_t i = 0; i < n; ++i) {
-      if (!infos[i].valid_data) continue;  // instance-state notification: consumed
+      if (!infos[i].valid_data && !instance_states_) continue;  // notification: consumed
       Received<M> rec;
       rec.status = fromWire(*static_cast<const W*>(samples[i]), limits_, rec.msg);
       rec.publication_handle = infos[i].publication_handle;
+      rec.valid_data = infos[i].valid_data;
+      rec.instance_alive = infos[i].instance_state == DDS_IST_ALIVE;
       out.push_back(std::move(rec));
     }
     dds_return_loan(reader_, samples, n);
     if (static_cast<std::size_t>(n) < want) break;
+  }
+  return out;
+}
+
+template <typename M>
+std::optional<ClientId> Reader<M>::writerParticipant(std::uint64_t publication_handle) const {
+  dds_builtintopic_endpoint_t* ep = dds_get_matched_publication_data(reader_, publication_handle);
+  if (ep == nullptr) return std::nullopt;
+  ClientId id{};
+  static_assert(sizeof(ep->participant_key.v) == 16);
+  std::memcpy(id.data(), ep->participant_key.v, id.size());
+  dds_builtintopic_free_endpoint(ep);
+  return id;
+}
+
+template <typename M>
+std::vector<ClientId> Reader<M>::matchedWriterParticipants() const {
+  std::vector<ClientId> out;
+  dds_instance_handle_t handles[64];
+  const dds_return_t n = dds_get_matched_publications(reader_, handles, 64);
+  for (dds_return_t i = 0; i < std::min<dds_return_t>(n, 64); ++i) {
+    if (auto p = writerParticipant(handles[i])) out.push_back(*p);
   }
   return out;
 }
@@ -289,6 +317,22 @@ std::uint32_t Writer<M>::matchedReaders() const {
   dds_publication_matched_status_t st{};
   if (dds_get_publication_matched_status(writer_, &st) < 0) return 0;
   return st.current_count;
+}
+
+template <typename M>
+std::vector<ClientId> Writer<M>::matchedReaderParticipants() const {
+  std::vector<ClientId> out;
+  dds_instance_handle_t handles[64];
+  const dds_return_t n = dds_get_matched_subscriptions(writer_, handles, 64);
+  for (dds_return_t i = 0; i < std::min<dds_return_t>(n, 64); ++i) {
+    dds_builtintopic_endpoint_t* ep = dds_get_matched_subscription_data(writer_, handles[i]);
+    if (ep == nullptr) continue;
+    ClientId id{};
+    std::memcpy(id.data(), ep->participant_key.v, id.size());
+    dds_builtintopic_free_endpoint(ep);
+    out.push_back(id);
+  }
+  return out;
 }
 
 // ---- GuardCondition / WaitSet ------------------------------------------------------------

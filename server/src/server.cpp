@@ -7,8 +7,10 @@
 #include <atomic>
 #include <chrono>
 #include <cstdio>
+#include <map>
 #include <mutex>
 #include <optional>
+#include <set>
 #include <string>
 
 #include "hppm/common/map.hpp"
@@ -43,6 +45,7 @@ namespace {
 constexpr std::intptr_t kTokenRequests = 1;
 constexpr std::intptr_t kTokenUploads = 2;
 constexpr std::intptr_t kTokenStop = 3;
+constexpr std::intptr_t kTokenRegistry = 4;
 // Samples taken per reader and loop turn: keeps one busy topic from starving the other.
 constexpr std::size_t kTakeBatch = 64;
 // Poll period while waiting for in-flight jobs during shutdown.
@@ -92,6 +95,7 @@ struct Server::Impl {
   dds::Participant participant;
   dds::Reader<dds::PlanRequestMsg> requests;
   dds::Reader<dds::MapUploadMsg> uploads;
+  dds::Reader<dds::MapEntryMsg> peer_entries;  // the registry topic: other servers' maps
   dds::Writer<dds::PlanReplyMsg> replies;
   dds::Writer<dds::MapUploadAckMsg> acks;
   dds::Writer<dds::MapEntryMsg> entries;
@@ -116,13 +120,17 @@ struct Server::Impl {
 
   std::atomic<int> stop_requests{0};
   std::atomic<std::uint64_t> served{0}, failed{0}, rejected{0}, dropped{0}, duplicates{0}, busy{0};
+  std::uint64_t not_mine = 0;  // requests addressed to another server (intake thread only)
+  // mapDigest of the newest version of each id, as the status lists it (intake thread).
+  std::map<std::string, std::pair<const common::PreparedMap*, std::uint64_t>> digests;
+  std::set<std::pair<std::string, std::uint32_t>> conflicts_logged;
   std::atomic<bool> shutting_down{false};
 
   Impl(const ServerConfig& c, std::shared_ptr<spdlog::logger> l, dds::Participant p,
        dds::Reader<dds::PlanRequestMsg> rq, dds::Reader<dds::MapUploadMsg> up,
-       dds::Writer<dds::PlanReplyMsg> rp, dds::Writer<dds::MapUploadAckMsg> ak,
-       dds::Writer<dds::MapEntryMsg> en, dds::Writer<dds::ServerStatusMsg> st,
-       dds::GuardCondition g, dds::WaitSet ws)
+       dds::Reader<dds::MapEntryMsg> pe, dds::Writer<dds::PlanReplyMsg> rp,
+       dds::Writer<dds::MapUploadAckMsg> ak, dds::Writer<dds::MapEntryMsg> en,
+       dds::Writer<dds::ServerStatusMsg> st, dds::GuardCondition g, dds::WaitSet ws)
       : config(c),
         log(std::move(l)),
         errors(log, kErrorLogRate, kErrorLogBurst),
@@ -131,6 +139,7 @@ struct Server::Impl {
         participant(std::move(p)),
         requests(std::move(rq)),
         uploads(std::move(up)),
+        peer_entries(std::move(pe)),
         replies(std::move(rp)),
         acks(std::move(ak)),
         entries(std::move(en)),
@@ -201,6 +210,11 @@ struct Server::Impl {
 
   void takeRequests() {
     for (auto& in : requests.take(kTakeBatch)) {
+      // Addressed to another server (several servers on the domain): not ours to compute.
+      if (!in.msg.target_server.empty() && in.msg.target_server != server_id) {
+        ++not_mine;
+        continue;
+      }
       ReceivedRequest req{{in.msg.client_id, in.msg.seq},
                           std::move(in.msg.map_id),
                           in.msg.map_version,
@@ -263,6 +277,7 @@ struct Server::Impl {
       ack.client_id = in.msg.client_id;
       ack.seq = in.msg.seq;
       ack.map_id = in.msg.map.name;
+      ack.server_id = server_id;
       if (!in.status) {
         ++dropped;
         ack.status = in.status;
@@ -282,6 +297,8 @@ struct Server::Impl {
           publishEntry(added.value());
         } else {
           ack.status = added.status();
+          // The uploader learns the newest version held and can name the next one.
+          if (auto held = registry.find(ack.map_id, 0); held) ack.version = held.value().version;
           log->info("upload {} map '{}': rejected {}", id.toString(), ack.map_id,
                     ack.status.toString());
         }
@@ -297,6 +314,14 @@ struct Server::Impl {
   /// map held and (by the caller) acknowledged; a map the registry then refuses has its file
   /// removed again. Runs on the intake thread only, so version numbering is not raced.
   common::Result<MapVersion> acceptMap(common::Map map, std::uint32_t version) {
+    // The same content under the version already held: agreed (several servers: the
+    // upload may arrive after the entry another server published for it).
+    if (version != 0) {
+      if (auto held = registry.find(map.name, version);
+          held && mapDigest(held.value().map->map()) == mapDigest(map)) {
+        return held;
+      }
+    }
     if (!store) return registry.add(std::move(map), version);
     // Refusals the registry would give, before anything is written.
     if (!common::validateMapId(map.name, "name", StatusCode::InvalidMap) ||
@@ -360,9 +385,58 @@ struct Server::Impl {
         store->dir(), loaded, got.skipped.size(), store->bytes(), msSince(t0));
   }
 
+  /// Maps other servers hold (registry topic): a version newer than ours is taken, so a
+  /// server that started late, or missed an upload, converges; the same version with other
+  /// content is a conflict (two uploaders at once): logged once, ours kept.
+  void takePeerEntries() {
+    for (auto& in : peer_entries.take(8)) {
+      // A grid map's circles are only its cover: each server converts its own grids
+      // (map folder, ROS 2 map topic), it is not taken from another server.
+      if (!in.status || in.msg.grid_cover) continue;
+      const std::string id = in.msg.map.name;
+      const std::uint32_t version = in.msg.version;
+      auto held = registry.find(id, 0);
+      if (held && held.value().version > version) continue;
+      if (held && held.value().version == version) {
+        if (mapDigest(held.value().map->map()) != mapDigest(in.msg.map) &&
+            conflicts_logged.emplace(id, version).second) {
+          log->warn(
+              "map '{}' v{}: another server holds other content under this version "
+              "(conflicting uploads); this server keeps its own",
+              id, version);
+        }
+        continue;
+      }
+      const auto t0 = Clock::now();
+      auto added = acceptMap(std::move(in.msg.map), version);
+      if (!added) {
+        if (conflicts_logged.emplace(id, version).second) {
+          errors.error("map '" + id + "' v" + std::to_string(version) +
+                       " from another server not taken: " + added.status().toString());
+        }
+        continue;
+      }
+      log->info("map '{}' v{} taken from the registry (another server holds it){}, in {:.1f} ms",
+                id, version, store ? ", written to the store" : "", msSince(t0));
+      publishEntry(added.value());
+    }
+  }
+
+  void listMaps(dds::ServerStatusMsg& s) {
+    const auto held = registry.list();
+    s.maps_listed_all = held.size() <= dds::kMaxStatusMaps;
+    for (const auto& v : held) {
+      if (s.maps.size() >= dds::kMaxStatusMaps) break;
+      auto& d = digests[v.id];
+      if (d.first != v.map.get()) d = {v.map.get(), mapDigest(v.map->map())};
+      s.maps.push_back({v.id, v.version, d.second});
+    }
+  }
+
   void publishEntry(const MapVersion& v) {
     dds::MapEntryMsg e;
     e.version = v.version;
+    e.grid_cover = v.grid != nullptr;
     e.map = v.map->map();
     e.map.name = v.id;
     if (auto st = entries.write(e); !st) {
@@ -388,6 +462,10 @@ struct Server::Impl {
     s.latency_p90_ms = p.p90_ms;
     s.latency_p99_ms = p.p99_ms;
     s.shutting_down = shutting_down.load();
+    const std::size_t outstanding = scheduler->outstanding();
+    s.in_flight = static_cast<std::uint32_t>(
+        outstanding > scheduler->queued() ? outstanding - scheduler->queued() : 0);
+    listMaps(s);
     {
       std::lock_guard<std::mutex> lock(last_failure_mutex);
       s.last_failure = last_failure;
@@ -444,6 +522,8 @@ common::Result<std::unique_ptr<Server>> Server::create(const ServerConfig& confi
   if (!requests) return requests.status();
   auto uploads = dds::Reader<dds::MapUploadMsg>::create(participant.value(), ropts);
   if (!uploads) return uploads.status();
+  auto peer_entries = dds::Reader<dds::MapEntryMsg>::create(participant.value(), ropts);
+  if (!peer_entries) return peer_entries.status();
   auto replies = dds::Writer<dds::PlanReplyMsg>::create(participant.value());
   if (!replies) return replies.status();
   auto acks = dds::Writer<dds::MapUploadAckMsg>::create(participant.value());
@@ -458,15 +538,16 @@ common::Result<std::unique_ptr<Server>> Server::create(const ServerConfig& confi
   if (!ws) return ws.status();
   for (auto [entity, token] : {std::pair{requests.value().readCondition(), kTokenRequests},
                                std::pair{uploads.value().readCondition(), kTokenUploads},
+                               std::pair{peer_entries.value().readCondition(), kTokenRegistry},
                                std::pair{guard.value().handle(), kTokenStop}}) {
     if (auto st = ws.value().attach(entity, token); !st) return st;
   }
 
-  auto impl = std::make_unique<Impl>(config, std::move(logger), std::move(participant).value(),
-                                     std::move(requests).value(), std::move(uploads).value(),
-                                     std::move(replies).value(), std::move(acks).value(),
-                                     std::move(entries).value(), std::move(status).value(),
-                                     std::move(guard).value(), std::move(ws).value());
+  auto impl = std::make_unique<Impl>(
+      config, std::move(logger), std::move(participant).value(), std::move(requests).value(),
+      std::move(uploads).value(), std::move(peer_entries).value(), std::move(replies).value(),
+      std::move(acks).value(), std::move(entries).value(), std::move(status).value(),
+      std::move(guard).value(), std::move(ws).value());
   Impl& s = *impl;
 
   std::unique_ptr<PlannerBackend> backend = std::make_unique<CorePlannerBackend>();
@@ -576,6 +657,7 @@ common::Status Server::run() {
     try {
       s.takeRequests();
       s.takeUploads();
+      s.takePeerEntries();
     } catch (const std::exception& e) {
       // Only allocation failure can get here; keep serving.
       s.errors.error(std::string("intake: ") + e.what());

@@ -114,7 +114,7 @@ TEST(ServerMaps, UploadReplaceAndPlanOnEachHeldVersion) {
   auto stale = up.upload(smallMap("up", 1), 2);  // explicit version not newer
   ASSERT_TRUE(stale.has_value());
   EXPECT_EQ(stale->status.code(), StatusCode::MapVersionMismatch);
-  EXPECT_EQ(stale->version, 0u);
+  EXPECT_EQ(stale->version, 2u);  // a refusal names the newest version held
   auto too_big = up.upload(smallMap("big", 251));
   ASSERT_TRUE(too_big.has_value());
   EXPECT_EQ(too_big->status.code(), StatusCode::RequestTooLarge) << too_big->status.toString();

@@ -14,5 +14,5 @@ add_dependencies(test_cli_remote hppm_cli)
 # Deployable service (issue 10, dist): persistence, several servers, client defences,
 # DDS Security. Domain ids 50-79.
 hppm_add_system_test(NAME test_system_dist
-  SOURCES test_dist_persistence.cpp
+  SOURCES test_dist_persistence.cpp test_dist_servers.cpp
   LIBS hppm::client hppm::dds hppm::common)

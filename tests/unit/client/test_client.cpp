@@ -106,6 +106,7 @@ class FakeServer {
         ack.client_id = in.msg.client_id;
         ack.seq = in.msg.seq;
         ack.map_id = in.msg.map.name;
+        ack.server_id = "fake";
         if (!in.status) {
           ack.status = in.status;
         } else {
@@ -140,6 +141,7 @@ Client makeClient(std::uint32_t domain) {
   hppm::client::ClientOptions o;
   o.domain_id = domain;
   o.default_timeout = 20s;
+  o.verify_paths = false;  // the stand-in answers straight segments on maps it never published
   return must(Client::create(o));
 }
 

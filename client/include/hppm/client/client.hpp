@@ -17,12 +17,31 @@
 /// Server liveness: the server's writers have a 1 s liveliness lease, so the client notices
 /// a killed server within about a second, and a restarted server (new writer) at once.
 ///
+/// Several servers (docs/multi-server.md): the client follows every hppmd on the domain by
+/// its status (id, load, maps and versions). Each request goes to one server: the least
+/// loaded of those that list the map at the wanted version (version 0: the newest any
+/// server lists), counting this client's own unanswered requests; the request names it
+/// (PlanRequest.target_server) so that only it computes. When that server is lost (kill -9:
+/// liveliness, about 1 s; clean stop or restart: at once) its unanswered requests are resent
+/// (same client id and sequence number) to another server before their deadline
+/// (ClientOptions::failover); a reply is accepted only from the server the request was last
+/// sent to. One server restarting never makes the client take another for it.
+///
+/// Defence without DDS Security (ClientOptions::verify_paths): a reply is accepted only for
+/// a request this client sent, from the participant of the server it was sent to, for the
+/// map it asked for; every ok path is checked against the map entry this client holds from
+/// the registry topic (common::validatePath: ends at the query's start and goal, every
+/// segment clear of every grown circle) before it is returned; a path that fails is
+/// InvalidPath "client check: ...". Dropped replies are counted (droppedReplies()).
+///
 /// Status codes returned by the client itself (besides whatever the server answers):
 ///  - Timeout:      no reply within the call's timeout, or no server became available in it
 ///                  (the message says which);
 ///  - ShuttingDown: the server was lost (liveliness expired, or it restarted) after the
-///                  request was sent and before it replied; retrying may succeed once
-///                  connected() is true again. Also what a cleanly stopping server replies;
+///                  request was sent and before it replied, and no other server could take
+///                  it (or failover is off): "server lost (<reason>) before replying: ...";
+///                  retrying may succeed once connected() is true again. Also what a
+///                  cleanly stopping server replies (resent elsewhere first when possible);
 ///  - Cancelled:    the Client was destroyed while the call waited;
 ///  - UnknownMap:   getMap() of an id the server does not hold;
 ///  - InvalidRequest / RequestTooLarge: the request does not fit the wire types, or its map
@@ -48,6 +67,19 @@
 
 namespace hppm::client {
 
+/// A server coming or going, as the client sees it (ClientOptions::on_server_event).
+struct ServerEvent {
+  enum class Kind { Joined, Lost, Restarted };
+  Kind kind = Kind::Joined;
+  std::string server_id;
+  /// Lost/Restarted: "liveliness expired", "stopped", "restarted (new process)".
+  std::string reason;
+  /// Lost/Restarted: this client's requests that were waiting for that server's reply,
+  /// and how many of them were resent to another server (the rest completed ShuttingDown).
+  std::size_t requests_outstanding = 0;
+  std::size_t requests_resent = 0;
+};
+
 /// Construction options.
 struct ClientOptions {
   /// DDS domain id of the server. The DDS configuration comes from CYCLONEDDS_URI.
@@ -57,6 +89,15 @@ struct ClientOptions {
   std::chrono::milliseconds default_timeout{30000};
   /// Largest path accepted in a reply (points); a bigger reply completes as Internal.
   std::size_t max_path_points = common::kMaxWirePathPoints;
+  /// Resend a request whose server was lost to another server (before its deadline). Off:
+  /// such a call completes at once with ShuttingDown "server lost (...) before replying".
+  bool failover = true;
+  /// Check every ok path against the registry's map before returning it (see above). Only
+  /// for tests against stand-in servers that publish no registry may it be turned off.
+  bool verify_paths = true;
+  /// Called on the client's receive thread for every server that joins, is lost or
+  /// restarts (must not block; exceptions are dropped).
+  std::function<void(const ServerEvent&)> on_server_event;
 };
 
 /// One planning query: plan on map `map_id` (version `map_version`, 0 = newest) from
@@ -95,6 +136,15 @@ struct ServerInfo {
   double latency_p90_ms = 0.0;
   double latency_p99_ms = 0.0;
   bool shutting_down = false;
+  std::uint32_t in_flight = 0;  ///< jobs running
+  /// The maps it holds (newest version each) and their content identity (mapDigest).
+  struct Held {
+    std::string id;
+    std::uint32_t version = 0;
+    std::uint64_t digest = 0;
+  };
+  std::vector<Held> maps;
+  bool alive = true;  ///< servers(): false once lost (kept until it comes back or restarts)
 };
 
 /// Client of hppmd. Move-only; destroying it completes every waiting call with Cancelled.
@@ -116,13 +166,25 @@ class Client {
   /// Whether a server is available right now (non-blocking).
   bool connected() const;
   /// How many times a server became available (1 after the first connect; +1 per server
-  /// restart seen). Lets callers notice a restart.
+  /// that joins or restarts). Lets callers notice a restart.
   std::uint64_t serverGeneration() const;
+  /// Every server seen (sorted by id), with its latest status; lost ones have alive false.
+  std::vector<ServerInfo> servers() const;
+  /// Replies dropped: not for a request of this client in flight, from another participant
+  /// than the server the request went to, or for another map (forged or stray).
+  std::uint64_t droppedReplies() const;
+  /// Requests resent to another server after theirs was lost (failover).
+  std::uint64_t resentRequests() const;
 
-  /// Uploads (or replaces) a map; map.name is its id. Blocks until the server's ack.
-  /// @return the version the server now holds, or the server's rejection (InvalidMap,
-  /// RequestTooLarge, ...), or Timeout. An id that breaks common::validateMapId is refused
-  /// as the server would (InvalidMap / RequestTooLarge) without waiting for one.
+  /// Uploads (or replaces) a map; map.name is its id. Blocks until every server that was
+  /// ready when it was sent has acknowledged it (a server lost meanwhile is not waited for).
+  /// The version is the newest any server lists + 1, named by the client so that every
+  /// server stores it under the same number; when a server already holds that version with
+  /// other content (a concurrent upload), the upload is retried with the next number (at
+  /// most 4 tries). @return the version the servers now hold, or a server's rejection
+  /// (InvalidMap, RequestTooLarge, MapVersionMismatch after the tries), or Timeout. An id that
+  /// breaks common::validateMapId is refused as the server would (InvalidMap / RequestTooLarge)
+  /// without waiting for one.
   common::Result<std::uint32_t> uploadMap(const common::Map& map);
   common::Result<std::uint32_t> uploadMap(const common::Map& map,
                                           std::chrono::milliseconds timeout);

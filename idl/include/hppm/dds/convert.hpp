@@ -36,6 +36,7 @@ struct WireHolder {
   std::vector<hppm_idl_Circle> circles;
   std::vector<hppm_idl_Point2> path;
   std::vector<hppm_idl_SubmapStat> submaps;
+  std::vector<hppm_idl_HeldMap> held_maps;
 
   WireHolder() = default;
   WireHolder(const WireHolder&) = delete;

@@ -72,6 +72,11 @@ struct ReaderOptions {
   /// Content filter: deliver only samples whose client_id equals this. Only for the
   /// client-addressed topics (PlanReplyMsg, MapUploadAckMsg); ignored for the others.
   std::optional<ClientId> only_client;
+  /// Also return instance-state changes (no data): Received::valid_data false, the key
+  /// fields filled, Received::instance_alive false once the instance has no live writer
+  /// (its writer's liveliness expired, it was deleted, or it disposed the instance). Used
+  /// on the status topic to see one server of several go away.
+  bool instance_states = false;
 };
 
 /// One received sample after conversion.
@@ -85,6 +90,11 @@ struct Received {
   common::Status status;
   /// Instance handle of the writer that wrote it: changes when the peer process restarts.
   std::uint64_t publication_handle = 0;
+  /// False for an instance-state notification (ReaderOptions::instance_states): only the
+  /// key fields of msg are meaningful.
+  bool valid_data = true;
+  /// Whether the sample's instance has a live writer (DDS instance state ALIVE).
+  bool instance_alive = true;
 };
 
 /// A typed reader. M is one of MapUploadMsg, MapUploadAckMsg, MapEntryMsg, PlanRequestMsg,
@@ -107,6 +117,14 @@ class Reader {
   /// and not returned. Never blocks.
   std::vector<Received<M>> take(std::size_t max_samples = 32);
 
+  /// The GUID of the participant that holds the matched writer `publication_handle`
+  /// (Received::publication_handle), from discovery; nullopt when it is not matched (any
+  /// more). Lets a client tell which peer process wrote a sample.
+  std::optional<ClientId> writerParticipant(std::uint64_t publication_handle) const;
+
+  /// The participants (GUIDs) of every matched writer.
+  std::vector<ClientId> matchedWriterParticipants() const;
+
   /// Writers currently matched (subscription-matched current count).
   std::uint32_t matchedWriters() const;
   /// Writers currently alive by their liveliness QoS (drops ~1 lease after a kill -9).
@@ -123,6 +141,7 @@ class Reader {
   Entity reader_ = 0;
   Entity read_condition_ = 0;
   Limits limits_;
+  bool instance_states_ = false;
   std::unique_ptr<ClientId> filter_client_;  // stable address: the filter's argument
 };
 
@@ -149,6 +168,8 @@ class Writer {
   ClientId guid() const;
   /// Readers currently matched (publication-matched current count).
   std::uint32_t matchedReaders() const;
+  /// The participants (GUIDs) of every matched reader.
+  std::vector<ClientId> matchedReaderParticipants() const;
 
   Entity handle() const noexcept { return writer_; }
 

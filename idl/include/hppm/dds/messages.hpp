@@ -12,6 +12,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "hppm/common/limits.hpp"
 #include "hppm/common/map.hpp"
@@ -56,8 +57,9 @@ struct MapUploadAckMsg {
   ClientId client_id{};
   std::uint64_t seq = 0;
   std::string map_id;
-  std::uint32_t version = 0;  ///< the version now held (0 when rejected)
+  std::uint32_t version = 0;  ///< the version now held (rejected: the newest held, 0 = none)
   common::Status status;      ///< Ok, or why the upload was rejected (message <= 1024 bytes)
+  std::string server_id;      ///< the answering server (<= 128 bytes)
 };
 
 /// hppm/map_registry (server -> all, TRANSIENT_LOCAL): a map the server holds.
@@ -65,6 +67,7 @@ struct MapUploadAckMsg {
 struct MapEntryMsg {
   std::uint32_t version = 0;
   common::Map map;
+  bool grid_cover = false;  ///< the circles cover a grid the server checks paths on
 };
 
 /// hppm/plan_request (client -> server).
@@ -74,6 +77,7 @@ struct PlanRequestMsg {
   std::string map_id;
   std::uint32_t map_version = 0;  ///< 0 = the newest version held
   common::PlanRequest request;    ///< start, goal, options
+  std::string target_server;      ///< the server to compute it (server_id); empty = any
 };
 
 /// hppm/plan_reply (server -> the requesting client).
@@ -86,6 +90,16 @@ struct PlanReplyMsg {
   std::uint32_t map_version = 0;
   double total_time_ms = 0.0;  ///< receipt to reply inside the server (queueing included)
   common::PlanResult result;
+};
+
+/// Most maps a ServerStatus lists (IDL MAX_STATUS_MAPS).
+inline constexpr std::size_t kMaxStatusMaps = 4096;
+
+/// One map a server holds (its newest version) with its content identity.
+struct HeldMapMsg {
+  std::string map_id;
+  std::uint32_t version = 0;
+  std::uint64_t digest = 0;
 };
 
 /// hppm/server_status (server -> all, TRANSIENT_LOCAL, keyed by server_id).
@@ -108,6 +122,9 @@ struct ServerStatusMsg {
   /// The latest failure without an hppm reply to report it (a ROS 2 request answered with an
   /// empty path, a refused ROS 2 map); empty when none. Cut to 1024 bytes.
   std::string last_failure;
+  std::uint32_t in_flight = 0;   ///< jobs running now
+  std::vector<HeldMapMsg> maps;  ///< newest version of every map held (at most 4096)
+  bool maps_listed_all = true;   ///< false when more maps are held than listed
 };
 
 }  // namespace hppm::dds

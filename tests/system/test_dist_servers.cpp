@@ -1,0 +1,505 @@
+// Several hppmd on one domain, and the client's own defences (issue 10). Domain ids 53-60.
+//
+//  - ThreeServersEightClients: each request computed by exactly one server, paths identical
+//    to the in-process core (`hppm plan --local`), work spread over the servers.
+//  - KillOneServerMidBatch: kill -9 of one of three servers: nothing lost, nothing answered
+//    twice, the failover time printed.
+//  - LateServerServesEarlierUploads / UploadGetsOneVersionOnEveryServer: registry agreement.
+//  - ForgedRepliesAreNeverReturned: a participant answering a victim's requests (and one
+//    posing as a server) never gets a forged path returned as ok.
+// Sizes: HPPM_DIST_REQUESTS requests per client (default 100).
+#include <gtest/gtest.h>
+#include <signal.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cstdlib>
+#include <future>
+#include <map>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "hppm/client/client.hpp"
+#include "hppm/common/map_io.hpp"
+#include "hppm/common/path_validator.hpp"
+#include "hppm/common/planner.hpp"
+#include "hppm/dds/entities.hpp"
+#include "server_process.hpp"
+
+using namespace std::chrono_literals;
+using hppm::client::Client;
+using hppm::client::PlanQuery;
+using hppm::common::PlanResult;
+using hppm::common::StatusCode;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+const std::string kMaps = std::string(HPPM_TEST_DATA_DIR) + "/maps/";
+
+std::size_t envOr(const char* name, std::size_t fallback) {
+  const char* v = std::getenv(name);
+  return (v != nullptr && *v != '\0') ? std::strtoull(v, nullptr, 10) : fallback;
+}
+
+hppm::common::Map loadMap(const std::string& name) {
+  auto m = hppm::common::loadMapFile(kMaps + name + ".map.json");
+  if (!m) {
+    ADD_FAILURE() << m.status().toString();
+    return {};
+  }
+  return m.value();
+}
+
+std::vector<hppm::common::Query> loadQueries(const std::string& name) {
+  auto q = hppm::common::loadQueriesFile(kMaps + name + ".queries.json");
+  if (!q) {
+    ADD_FAILURE() << q.status().toString();
+    return {};
+  }
+  return q.value().queries;
+}
+
+hppm::common::PlannerOptions fixedOptions() {
+  hppm::common::PlannerOptions o;
+  o.deadline_ms = 20000.0;  // the same budget for the servers and the local run
+  return o;
+}
+
+std::vector<PlanResult> planLocally(const hppm::common::Map& map,
+                                    const std::vector<hppm::common::Query>& queries) {
+  auto prepared = hppm::common::PreparedMap::build(map);
+  EXPECT_TRUE(prepared.isOk()) << prepared.status().toString();
+  std::vector<PlanResult> out;
+  if (!prepared) return out;
+  hppm::common::InlineExecutor inline_exec;
+  for (const auto& q : queries) {
+    const auto options = fixedOptions();
+    const hppm::common::StopCondition stop(
+        hppm::common::StopCondition::deadlineAfter(Clock::now(), options.deadline_ms), {});
+    out.push_back(
+        hppm::common::plan(*prepared.value(), {q.start, q.goal, options}, stop, inline_exec));
+  }
+  return out;
+}
+
+Client makeClient(std::uint32_t domain, hppm::client::ClientOptions o = {}) {
+  o.domain_id = domain;
+  o.default_timeout = 30s;
+  auto c = Client::create(std::move(o));
+  if (!c) {
+    ADD_FAILURE() << c.status().toString();
+    std::abort();
+  }
+  return std::move(c).value();
+}
+
+hppm::test::ServerOptions serverOptions(std::uint32_t domain, const std::string& id,
+                                        std::vector<std::string> extra = {}) {
+  hppm::test::ServerOptions o;
+  o.domain = domain;
+  o.args = {"--server-id", id, "--workers", "1", "--queue-capacity", "1000"};
+  o.args.insert(o.args.end(), extra.begin(), extra.end());
+  return o;
+}
+
+template <typename Pred>
+bool eventually(Pred pred, std::chrono::milliseconds limit) {
+  const auto end = Clock::now() + limit;
+  while (Clock::now() < end) {
+    if (pred()) return true;
+    std::this_thread::sleep_for(5ms);
+  }
+  return pred();
+}
+
+// Waits until the client sees `n` servers that hold `map_id` (any version when 0).
+bool seesServersHolding(const Client& c, std::size_t n, const std::string& map_id,
+                        std::uint32_t version = 0) {
+  return eventually(
+      [&] {
+        std::size_t k = 0;
+        for (const auto& s : c.servers()) {
+          if (!s.alive) continue;
+          for (const auto& h : s.maps) {
+            k += h.id == map_id && (version == 0 || h.version == version) ? 1 : 0;
+          }
+        }
+        return k >= n;
+      },
+      20s);
+}
+
+// requests_served + requests_failed per server, from the client's view of their status.
+std::map<std::string, std::uint64_t> answeredPerServer(const Client& c) {
+  std::map<std::string, std::uint64_t> out;
+  for (const auto& s : c.servers()) out[s.server_id] = s.requests_served + s.requests_failed;
+  return out;
+}
+
+std::size_t countLines(const std::string& log, const std::string& what) {
+  std::size_t n = 0;
+  for (std::size_t at = log.find(what); at != std::string::npos; at = log.find(what, at + 1)) ++n;
+  return n;
+}
+
+}  // namespace
+
+TEST(MultiServer, ThreeServersEightClients) {
+  const std::uint32_t domain = 53;
+  const auto map = loadMap("paper-200-s1");
+  const auto queries = loadQueries("paper-200-s1");
+  ASSERT_FALSE(queries.empty());
+  const auto local = planLocally(map, queries);
+  std::vector<std::unique_ptr<hppm::test::ServerProcess>> servers;
+  for (int i = 1; i <= 3; ++i) {
+    servers.push_back(std::make_unique<hppm::test::ServerProcess>(
+        serverOptions(domain, "s" + std::to_string(i))));
+    ASSERT_TRUE(servers.back()->start()) << servers.back()->error();
+  }
+  const std::size_t per_client = envOr("HPPM_DIST_REQUESTS", 100);
+  constexpr int kClients = 8;
+  std::vector<Client> clients;
+  for (int c = 0; c < kClients; ++c) {
+    clients.push_back(makeClient(domain));
+    ASSERT_TRUE(clients.back().connect(20s));
+    ASSERT_TRUE(seesServersHolding(clients.back(), 3, map.name));
+  }
+  std::atomic<int> wrong{0};
+  std::vector<std::thread> threads;
+  for (int c = 0; c < kClients; ++c) {
+    threads.emplace_back([&, c] {
+      std::vector<std::pair<std::size_t, std::future<PlanResult>>> futures;
+      for (std::size_t i = 0; i < per_client; ++i) {
+        const std::size_t qi = (c * per_client + i) % queries.size();
+        const auto& q = queries[qi];
+        futures.emplace_back(
+            qi, clients[c].planAsync({map.name, 0, q.start, q.goal, fixedOptions()}, 120s));
+      }
+      for (auto& [qi, f] : futures) {
+        const PlanResult r = f.get();
+        if (r.status != local[qi].status || r.path != local[qi].path) {
+          ++wrong;
+          ADD_FAILURE() << "client " << c << " query " << qi << ": " << r.message;
+        }
+      }
+    });
+  }
+  for (auto& t : threads) t.join();
+  EXPECT_EQ(wrong.load(), 0);
+  // Each request computed exactly once: the servers' counts add up to the requests.
+  std::map<std::string, std::uint64_t> per_server;
+  ASSERT_TRUE(eventually(
+      [&] {
+        per_server = answeredPerServer(clients[0]);
+        std::uint64_t sum = 0;
+        for (const auto& [sid, n] : per_server) sum += n;
+        return sum == kClients * per_client;
+      },
+      10s));
+  std::uint64_t sum = 0;
+  for (const auto& [sid, n] : per_server) {
+    std::printf("MultiServer: server %s computed %llu requests\n", sid.c_str(),
+                static_cast<unsigned long long>(n));
+    sum += n;
+    EXPECT_GT(n, 0u) << sid << " got no work";
+  }
+  EXPECT_EQ(sum, kClients * per_client);
+  for (auto& c : clients) EXPECT_EQ(c.droppedReplies(), 0u);
+  for (auto& s : servers) {
+    const std::string log = s->log();
+    EXPECT_EQ(countLines(log, "duplicate ignored"), 0u);
+    EXPECT_EQ(s->stop(), 0) << log;
+  }
+}
+
+TEST(MultiServer, KillOneServerMidBatch) {
+  const std::uint32_t domain = 54;
+  const auto map = loadMap("paper-200-s1");
+  const auto queries = loadQueries("paper-200-s1");
+  const auto local = planLocally(map, queries);
+  std::vector<std::unique_ptr<hppm::test::ServerProcess>> servers;
+  for (int i = 1; i <= 3; ++i) {
+    servers.push_back(std::make_unique<hppm::test::ServerProcess>(
+        serverOptions(domain, "k" + std::to_string(i))));
+    ASSERT_TRUE(servers.back()->start()) << servers.back()->error();
+  }
+  std::mutex mutex;
+  std::vector<std::pair<Clock::time_point, hppm::client::ServerEvent>> events;
+  hppm::client::ClientOptions o;
+  o.on_server_event = [&](const hppm::client::ServerEvent& e) {
+    std::lock_guard lock(mutex);
+    events.emplace_back(Clock::now(), e);
+  };
+  constexpr int kClients = 4;
+  const std::size_t per_client = envOr("HPPM_DIST_REQUESTS", 100);
+  std::vector<Client> clients;
+  for (int c = 0; c < kClients; ++c) {
+    clients.push_back(makeClient(domain, o));
+    ASSERT_TRUE(seesServersHolding(clients.back(), 3, map.name));
+  }
+  std::atomic<std::size_t> completed{0};
+  std::vector<std::vector<std::pair<std::size_t, std::future<PlanResult>>>> futures(kClients);
+  for (int c = 0; c < kClients; ++c) {
+    for (std::size_t i = 0; i < per_client; ++i) {
+      const std::size_t qi = (c * per_client + i) % queries.size();
+      const auto& q = queries[qi];
+      auto f = clients[c].planAsync({map.name, 0, q.start, q.goal, fixedOptions()}, 120s);
+      futures[c].emplace_back(qi, std::move(f));
+    }
+  }
+  // Kill k2 while much is outstanding (the batch takes seconds on this machine).
+  const std::size_t total = kClients * per_client;
+  std::this_thread::sleep_for(300ms);
+  const auto killed_at = Clock::now();
+  servers[1]->signal(SIGKILL);
+  EXPECT_EQ(servers[1]->wait(10s), hppm::test::kKilledBySignalBase + SIGKILL);
+  int wrong = 0;
+  Clock::time_point last_done = killed_at;
+  for (int c = 0; c < kClients; ++c) {
+    for (auto& [qi, f] : futures[c]) {
+      const PlanResult r = f.get();
+      last_done = std::max(last_done, Clock::now());
+      ++completed;
+      if (r.status != local[qi].status || r.path != local[qi].path) {
+        ++wrong;
+        ADD_FAILURE() << "client " << c << " query " << qi << ": "
+                      << hppm::common::statusName(r.status) << " " << r.message;
+      }
+    }
+  }
+  EXPECT_EQ(wrong, 0);
+  EXPECT_EQ(completed.load(), total);
+  std::uint64_t resent = 0;
+  for (auto& c : clients) resent += c.resentRequests();
+  EXPECT_GT(resent, 0u) << "the kill came after k2's last request: nothing was failed over";
+  double detect_ms = -1;
+  EXPECT_TRUE(eventually(
+      [&] {
+        std::lock_guard lock(mutex);
+        for (const auto& [t, e] : events) {
+          if (e.kind == hppm::client::ServerEvent::Kind::Lost && e.server_id == "k2") return true;
+        }
+        return false;
+      },
+      10s));
+  {
+    std::lock_guard lock(mutex);
+    for (const auto& [t, e] : events) {
+      if (e.kind == hppm::client::ServerEvent::Kind::Lost && e.server_id == "k2") {
+        detect_ms = std::chrono::duration<double, std::milli>(t - killed_at).count();
+        break;
+      }
+    }
+  }
+  std::printf(
+      "MultiServer: kill -9 of k2 with %zu requests in flight: loss seen after %.0f ms, %llu "
+      "requests resent, batch done %.0f ms after the kill\n",
+      total, detect_ms, static_cast<unsigned long long>(resent),
+      std::chrono::duration<double, std::milli>(last_done - killed_at).count());
+  EXPECT_GE(detect_ms, 0.0) << "no Lost event for k2";
+  for (std::size_t i : {0u, 2u}) EXPECT_EQ(servers[i]->stop(), 0) << servers[i]->log();
+}
+
+TEST(MultiServer, UploadGetsOneVersionOnEveryServerAndLateServerServesIt) {
+  const std::uint32_t domain = 55;
+  hppm::test::ServerProcess a(serverOptions(domain, "a"));
+  hppm::test::ServerProcess b(serverOptions(domain, "b"));
+  ASSERT_TRUE(a.start()) << a.error();
+  ASSERT_TRUE(b.start()) << b.error();
+  auto uploader = std::make_unique<Client>(makeClient(domain));
+  Client& client = *uploader;
+  ASSERT_TRUE(seesServersHolding(client, 2, "paper-200-s1"));
+  auto map = loadMap("paper-200-s1");
+  map.name = "shared/m";
+  auto v1 = client.uploadMap(map, 20s);
+  ASSERT_TRUE(v1) << v1.status().toString();
+  map.circles.pop_back();
+  auto v2 = client.uploadMap(map, 20s);
+  ASSERT_TRUE(v2) << v2.status().toString();
+  EXPECT_EQ(v2.value(), v1.value() + 1);
+  // A second client uploads the same id: it names the next version, on every server.
+  auto other_client = std::make_unique<Client>(makeClient(domain));
+  Client& other = *other_client;
+  ASSERT_TRUE(seesServersHolding(other, 2, "shared/m", v2.value()));
+  map.circles.pop_back();
+  auto v3 = other.uploadMap(map, 20s);
+  ASSERT_TRUE(v3) << v3.status().toString();
+  EXPECT_EQ(v3.value(), v2.value() + 1);
+  ASSERT_TRUE(seesServersHolding(client, 2, "shared/m", v3.value()));
+  std::uint64_t digest = 0;
+  for (const auto& s : client.servers()) {
+    for (const auto& h : s.maps) {
+      if (h.id != "shared/m") continue;
+      EXPECT_EQ(h.version, v3.value()) << s.server_id;
+      if (digest == 0) digest = h.digest;
+      EXPECT_EQ(h.digest, digest) << s.server_id << " holds other content";
+    }
+  }
+  // The uploaders leave (their upload samples with them); a server started now obtains the
+  // map from the other servers' registry entries before it lists it.
+  uploader.reset();
+  other_client.reset();
+  hppm::test::ServerProcess late(serverOptions(domain, "late"));
+  ASSERT_TRUE(late.start()) << late.error();
+  Client watcher = makeClient(domain);
+  ASSERT_TRUE(seesServersHolding(watcher, 3, "shared/m", v3.value()));
+  for (const auto& s : watcher.servers()) {
+    for (const auto& h : s.maps) {
+      if (h.id == "shared/m") EXPECT_EQ(h.digest, digest) << s.server_id;
+    }
+  }
+  EXPECT_EQ(a.stop(), 0);
+  EXPECT_EQ(b.stop(), 0);
+  const PlanResult r = watcher.plan({"shared/m", 0, {0.0, 0.0}, {1.0, 1.0}, fixedOptions()}, 30s);
+  EXPECT_EQ(r.status, StatusCode::Ok) << r.message;
+  EXPECT_NE(late.log().find("taken from the registry"), std::string::npos) << late.log();
+  EXPECT_EQ(late.stop(), 0);
+}
+
+// A participant that reads the victim's requests (no security on this domain) answers each
+// at once with a straight 2-point path through the obstacles, and another poses as a server.
+TEST(ClientDefence, ForgedRepliesAreNeverReturned) {
+  const std::uint32_t domain = 56;
+  const auto map = loadMap("paper-200-s1");
+  const auto queries = loadQueries("paper-200-s1");
+  const auto local = planLocally(map, queries);
+  hppm::test::ServerProcess server(serverOptions(domain, "real"));
+  ASSERT_TRUE(server.start()) << server.error();
+
+  auto fp = hppm::dds::Participant::create(domain);
+  ASSERT_TRUE(fp);
+  auto sniff = hppm::dds::Reader<hppm::dds::PlanRequestMsg>::create(fp.value());
+  auto forge = hppm::dds::Writer<hppm::dds::PlanReplyMsg>::create(fp.value());
+  ASSERT_TRUE(sniff && forge);
+  std::atomic<bool> stop{false};
+  std::atomic<std::size_t> forged{0};
+  std::thread forger([&] {
+    while (!stop) {
+      for (auto& in : sniff.value().take(64)) {
+        hppm::dds::PlanReplyMsg out;
+        out.client_id = in.msg.client_id;
+        out.seq = in.msg.seq;
+        out.map_id = in.msg.map_id;
+        out.map_version = 1;
+        out.result.status = StatusCode::Ok;
+        out.result.path = {in.msg.request.start, in.msg.request.goal};
+        out.result.length = hppm::common::polylineLength(out.result.path);
+        if (forge.value().write(out)) ++forged;
+      }
+      std::this_thread::sleep_for(100us);
+    }
+  });
+  Client victim = makeClient(domain);
+  ASSERT_TRUE(seesServersHolding(victim, 1, map.name));
+  const std::size_t n = std::min<std::size_t>(queries.size(), 50);
+  for (std::size_t i = 0; i < n; ++i) {
+    const PlanResult r =
+        victim.plan({map.name, 0, queries[i].start, queries[i].goal, fixedOptions()}, 30s);
+    EXPECT_EQ(r.status, local[i].status) << i << ": " << r.message;
+    EXPECT_EQ(r.path, local[i].path) << i;
+  }
+  stop = true;
+  forger.join();
+  std::printf("ClientDefence: %zu forged replies written, %llu dropped by the client\n",
+              forged.load(), static_cast<unsigned long long>(victim.droppedReplies()));
+  EXPECT_GT(forged.load(), 0u);
+  EXPECT_GE(victim.droppedReplies(), forged.load() / 2);
+  EXPECT_EQ(server.stop(), 0);
+
+  // A fake server: its status lists the map, it answers with straight paths. Without the
+  // real server, the client's path check is what stands between it and the caller.
+  auto status = hppm::dds::Writer<hppm::dds::ServerStatusMsg>::create(fp.value());
+  auto sniff2 = hppm::dds::Reader<hppm::dds::PlanRequestMsg>::create(fp.value());
+  ASSERT_TRUE(status && sniff2);
+  hppm::dds::ServerStatusMsg st;
+  st.server_id = "evil";
+  st.version = "x";
+  st.workers = 1;
+  st.maps = {{map.name, 1, 0}};
+  st.maps_held = 1;
+  ASSERT_TRUE(status.value().write(st));
+  std::thread evil([&] {
+    const auto end = Clock::now() + 20s;
+    std::size_t answered = 0;
+    while (answered < 5 && Clock::now() < end) {
+      for (auto& in : sniff2.value().take(64)) {
+        hppm::dds::PlanReplyMsg out;
+        out.client_id = in.msg.client_id;
+        out.seq = in.msg.seq;
+        out.map_id = in.msg.map_id;
+        out.map_version = 1;
+        out.result.status = StatusCode::Ok;
+        out.result.path = {in.msg.request.start, in.msg.request.goal};
+        (void)forge.value().write(out);
+        ++answered;
+      }
+      std::this_thread::sleep_for(1ms);
+    }
+  });
+  // The registry entry of paper-200-s1 v1 is still held by the victim (from the real server).
+  std::size_t invalid = 0;
+  for (std::size_t i = 0; i < 5; ++i) {
+    const PlanResult r =
+        victim.plan({map.name, 0, queries[i].start, queries[i].goal, fixedOptions()}, 10s);
+    EXPECT_NE(r.status, StatusCode::Ok) << i << ": a forged path was returned as ok";
+    if (r.status == StatusCode::InvalidPath) ++invalid;
+  }
+  evil.join();
+  EXPECT_GT(invalid, 0u);
+}
+
+// What the client's check costs (printed, not asserted): the same batch with and without it.
+TEST(ClientDefence, CheckCost) {
+  const std::uint32_t domain = 57;
+  const auto map = loadMap("paper-200-s1");
+  const auto queries = loadQueries("paper-200-s1");
+  hppm::test::ServerProcess server(serverOptions(domain, "cost", {"--workers", "2"}));
+  ASSERT_TRUE(server.start()) << server.error();
+  for (bool verify : {false, true, false, true}) {
+    hppm::client::ClientOptions o;
+    o.verify_paths = verify;
+    Client c = makeClient(domain, o);
+    ASSERT_TRUE(seesServersHolding(c, 1, map.name));
+    (void)c.plan({map.name, 0, queries[0].start, queries[0].goal, fixedOptions()}, 30s);
+    const auto t0 = Clock::now();
+    std::vector<std::future<PlanResult>> fs;
+    for (const auto& q : queries) {
+      fs.push_back(c.planAsync({map.name, 0, q.start, q.goal, fixedOptions()}, 60s));
+    }
+    std::size_t ok = 0;
+    for (auto& f : fs) ok += f.get().status == StatusCode::Ok ? 1 : 0;
+    const double ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+    std::printf("ClientDefence: %zu queries (%zu ok), check %s: %.1f ms\n", queries.size(), ok,
+                verify ? "on " : "off", ms);
+  }
+  EXPECT_EQ(server.stop(), 0);
+  // The check's own cost, as the client pays it: preparing the map entry once, then
+  // common::validatePath per ok path.
+  const auto t0 = Clock::now();
+  auto prepared = hppm::common::PreparedMap::build(map);
+  ASSERT_TRUE(prepared);
+  const double prepare_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+  const auto local = planLocally(map, queries);
+  std::vector<double> us;
+  std::size_t points = 0;
+  for (std::size_t i = 0; i < local.size(); ++i) {
+    if (local[i].status != StatusCode::Ok) continue;
+    const auto c0 = Clock::now();
+    EXPECT_TRUE(hppm::common::validatePath(*prepared.value(), local[i].path, queries[i].start,
+                                           queries[i].goal));
+    us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - c0).count());
+    points += local[i].path.size();
+  }
+  std::sort(us.begin(), us.end());
+  if (!us.empty()) {
+    std::printf(
+        "ClientDefence: map '%s' (%zu circles) prepared in %.1f ms; validatePath on %zu paths "
+        "(%zu points in all): median %.1f us, worst %.1f us\n",
+        map.name.c_str(), map.circles.size(), prepare_ms, us.size(), points, us[us.size() / 2],
+        us.back());
+  }
+}
