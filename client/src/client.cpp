@@ -112,9 +112,14 @@ struct Client::Impl {
   ClientOptions options;
   dds::Participant participant;
   dds::Writer<dds::PlanRequestMsg> request_writer;
-  dds::Writer<dds::MapUploadMsg> upload_writer;
+  // Made on the first upload: an identity without the map-operator grant (DDS Security)
+  // may not even create the topic, and still plans.
+  std::mutex upload_mutex;
+  std::optional<dds::Writer<dds::MapUploadMsg>> upload_writer;
   dds::Reader<dds::PlanReplyMsg> reply_reader;
-  dds::Reader<dds::MapUploadAckMsg> ack_reader;
+  // Made with the upload writer; ack_ready tells the receive thread it exists.
+  std::optional<dds::Reader<dds::MapUploadAckMsg>> ack_reader;
+  std::atomic<bool> ack_ready{false};
   dds::Reader<dds::ServerStatusMsg> status_reader;
   dds::Reader<dds::MapEntryMsg> registry_reader;
   dds::GuardCondition wake;
@@ -142,15 +147,12 @@ struct Client::Impl {
   std::uint64_t rr = 0;                           // tie-break among equally loaded servers
 
   Impl(ClientOptions o, dds::Participant p, dds::Writer<dds::PlanRequestMsg> rw,
-       dds::Writer<dds::MapUploadMsg> uw, dds::Reader<dds::PlanReplyMsg> rr_,
-       dds::Reader<dds::MapUploadAckMsg> ar, dds::Reader<dds::ServerStatusMsg> sr,
+       dds::Reader<dds::PlanReplyMsg> rr_, dds::Reader<dds::ServerStatusMsg> sr,
        dds::Reader<dds::MapEntryMsg> reg, dds::GuardCondition g, dds::WaitSet ws)
       : options(std::move(o)),
         participant(std::move(p)),
         request_writer(std::move(rw)),
-        upload_writer(std::move(uw)),
         reply_reader(std::move(rr_)),
-        ack_reader(std::move(ar)),
         status_reader(std::move(sr)),
         registry_reader(std::move(reg)),
         wake(std::move(g)),
@@ -570,7 +572,8 @@ struct Client::Impl {
   }
 
   void takeAcks() {
-    auto samples = ack_reader.take();
+    if (!ack_ready.load()) return;
+    auto samples = ack_reader->take();
     if (samples.empty()) return;
     std::lock_guard lock(mutex);
     for (auto& a : samples) {
@@ -713,16 +716,12 @@ Result<Client> Client::create(ClientOptions options) {
   auto& p = participant.value();
   auto request_writer = dds::Writer<dds::PlanRequestMsg>::create(p);
   if (!request_writer) return request_writer.status();
-  auto upload_writer = dds::Writer<dds::MapUploadMsg>::create(p);
-  if (!upload_writer) return upload_writer.status();
   const dds::ClientId id = request_writer.value().guid();
   dds::ReaderOptions mine;
   mine.only_client = id;
   mine.limits.max_path_points = options.max_path_points;
   auto reply_reader = dds::Reader<dds::PlanReplyMsg>::create(p, mine);
   if (!reply_reader) return reply_reader.status();
-  auto ack_reader = dds::Reader<dds::MapUploadAckMsg>::create(p, mine);
-  if (!ack_reader) return ack_reader.status();
   dds::ReaderOptions states;
   states.instance_states = true;
   auto status_reader = dds::Reader<dds::ServerStatusMsg>::create(p, states);
@@ -735,15 +734,13 @@ Result<Client> Client::create(ClientOptions options) {
   if (!ws) return ws.status();
   for (Status s :
        {ws.value().attach(guard.value(), kWake), ws.value().attach(reply_reader.value(), kReplies),
-        ws.value().attach(ack_reader.value(), kAcks),
         ws.value().attach(status_reader.value(), kStatus),
         ws.value().attach(registry_reader.value(), kRegistry)}) {
     if (!s) return s;
   }
   auto impl = std::make_unique<Impl>(
       std::move(options), std::move(participant).value(), std::move(request_writer).value(),
-      std::move(upload_writer).value(), std::move(reply_reader).value(),
-      std::move(ack_reader).value(), std::move(status_reader).value(),
+      std::move(reply_reader).value(), std::move(status_reader).value(),
       std::move(registry_reader).value(), std::move(guard).value(), std::move(ws).value());
   Impl* raw = impl.get();
   impl->receiver = std::thread([raw] { raw->run(); });
@@ -799,10 +796,28 @@ Result<std::uint32_t> Client::uploadMap(const common::Map& map, std::chrono::mil
   // As the server answers an unsafe id, without waiting for one.
   if (Status s = common::validateMapId(map.name, "map_id", StatusCode::InvalidMap); !s) return s;
   const auto deadline = Clock::now() + timeout;
+  std::unique_lock upload_lock(m.upload_mutex);  // one upload at a time per client
+  if (!m.upload_writer) {
+    auto w = dds::Writer<dds::MapUploadMsg>::create(m.participant);
+    if (!w) {
+      return Status(w.status().code(),
+                    "cannot upload maps (with DDS Security: this identity's grant has no "
+                    "map upload, e.g. a planner-client): " +
+                        w.status().message());
+    }
+    dds::ReaderOptions mine;
+    mine.only_client = m.id;
+    auto a = dds::Reader<dds::MapUploadAckMsg>::create(m.participant, mine);
+    if (!a) return a.status();
+    if (Status s = m.waitset.attach(a.value(), kAcks); !s) return s;
+    m.ack_reader.emplace(std::move(a).value());
+    m.ack_ready = true;
+    m.upload_writer.emplace(std::move(w).value());
+  }
   if (!m.waitAlive(deadline)) {
     return Status(StatusCode::Timeout, "no hppm server available within " + ms(timeout));
   }
-  while (m.upload_writer.matchedReaders() == 0 || m.ack_reader.matchedWriters() == 0) {
+  while (m.upload_writer->matchedReaders() == 0 || m.ack_reader->matchedWriters() == 0) {
     if (Clock::now() >= deadline) {
       return Status(StatusCode::Timeout, "map upload topics not matched within " + ms(timeout));
     }
@@ -838,7 +853,7 @@ Result<std::uint32_t> Client::uploadMap(const common::Map& map, std::chrono::mil
       targets = m.usable;
       m.acks.emplace(msg.seq, std::vector<dds::MapUploadAckMsg>{});
     }
-    if (Status s = m.upload_writer.write(msg); !s) {
+    if (Status s = m.upload_writer->write(msg); !s) {
       std::lock_guard lock(m.mutex);
       m.acks.erase(msg.seq);
       return s;

@@ -14,5 +14,7 @@ add_dependencies(test_cli_remote hppm_cli)
 # Deployable service (issue 10, dist): persistence, several servers, client defences,
 # DDS Security. Domain ids 50-79.
 hppm_add_system_test(NAME test_system_dist
-  SOURCES test_dist_persistence.cpp test_dist_servers.cpp
+  SOURCES test_dist_persistence.cpp test_dist_servers.cpp test_dist_security.cpp
   LIBS hppm::client hppm::dds hppm::common)
+target_compile_definitions(test_system_dist PRIVATE HPPM_CLI_PATH="$<TARGET_FILE:hppm_cli>")
+add_dependencies(test_system_dist hppm_cli)
