@@ -102,6 +102,7 @@ struct Client::Impl {
     std::optional<dds::ClientId> participant;
     bool alive = true;
     std::size_t outstanding = 0;  // this client's requests it has not answered
+    std::uint64_t last_pick = 0;  // when it was last chosen (ties go to the longest unused)
   };
 
   struct Entry {
@@ -144,7 +145,7 @@ struct Client::Impl {
   std::unordered_map<std::uint64_t, dds::ClientId> reply_writers;  // handle -> participant
   std::map<std::string, std::map<std::uint32_t, Entry>> registry;
   std::map<std::string, std::uint32_t> uploaded;  // acked uploads of this client
-  std::uint64_t rr = 0;                           // tie-break among equally loaded servers
+  std::uint64_t rr = 0;                           // choices made so far (Server::last_pick)
 
   Impl(ClientOptions o, dds::Participant p, dds::Writer<dds::PlanRequestMsg> rw,
        dds::Reader<dds::PlanReplyMsg> rr_, dds::Reader<dds::ServerStatusMsg> sr,
@@ -350,8 +351,7 @@ struct Client::Impl {
     const std::string* best = nullptr;
     double best_load = 0.0;
     bool best_holds = false;
-    const std::size_t n = usable.size();
-    std::size_t k = 0;
+    std::uint64_t best_pick = 0;
     for (const auto& sid : usable) {
       const Server& s = servers.at(sid);
       bool holds = false;
@@ -361,18 +361,18 @@ struct Client::Impl {
       const double load =
           (static_cast<double>(s.status.queue_depth) + s.status.in_flight + s.outstanding) /
           std::max<std::uint32_t>(1, s.status.workers);
-      // Ties rotate (rr) so that equally loaded servers share the work.
-      const bool better =
-          best == nullptr || (holds && !best_holds) ||
-          (holds == best_holds && (load < best_load || (load == best_load && (k + rr) % n == 0)));
+      // Ties go to the server chosen longest ago, so equally loaded servers share the work.
+      const bool better = best == nullptr || (holds && !best_holds) ||
+                          (holds == best_holds &&
+                           (load < best_load || (load == best_load && s.last_pick < best_pick)));
       if (better) {
         best = &sid;
         best_load = load;
         best_holds = holds;
+        best_pick = s.last_pick;
       }
-      ++k;
     }
-    ++rr;
+    if (best != nullptr) servers.at(*best).last_pick = ++rr;
     return best;
   }
 

@@ -1,5 +1,5 @@
 // Persistence end to end (issue 10): hppmd --map-store keeps every acknowledged upload across
-// restarts and crashes. Domain ids 50-52.
+// restarts and crashes. Domain ids 60-62 (50-59: the client unit tests).
 //
 // MapStoreCrash: an upload storm against hppmd, kill -9 at a random moment, restart on the
 // same store; after every restart each acknowledged (map id, version) is held with the
@@ -93,7 +93,7 @@ std::vector<std::string> lines(const std::string& text, const std::string& with)
 }  // namespace
 
 TEST(MapStoreCrash, EveryAckedUploadSurvivesKillNine) {
-  const std::uint32_t domain = 50;
+  const std::uint32_t domain = 60;
   const auto rounds = envOr("HPPM_CRASH_ROUNDS", 3);
   const auto seed = envOr(
       "HPPM_CRASH_SEED",
@@ -212,7 +212,7 @@ TEST(MapStoreCrash, EveryAckedUploadSurvivesKillNine) {
 
 // The store's bound gives a clear status, and nothing over it is written or held.
 TEST(MapStoreCrash, FullStoreRefusesUploadWithClearStatus) {
-  const std::uint32_t domain = 51;
+  const std::uint32_t domain = 61;
   const std::filesystem::path store = std::filesystem::path(HPPM_SYSTEST_LOG_DIR) /
                                       ("map-store-full-" + std::to_string(::getpid()));
   std::filesystem::remove_all(store);
@@ -251,5 +251,33 @@ TEST(MapStoreCrash, FullStoreRefusesUploadWithClearStatus) {
   EXPECT_EQ(c2.getMap("full/b", 3s).status().code(), StatusCode::UnknownMap);
   EXPECT_EQ(again.stop(), 0);
   std::filesystem::remove_all(store);
+  std::filesystem::remove(cfg);
+}
+
+// The health file a container HEALTHCHECK reads: rewritten with every status publication.
+TEST(HealthFile, RewrittenWhileTheServerRuns) {
+  const std::uint32_t domain = 62;
+  const std::filesystem::path health =
+      std::filesystem::path(HPPM_SYSTEST_LOG_DIR) / ("hppmd-health-" + std::to_string(::getpid()));
+  const std::filesystem::path cfg = health.string() + ".json";
+  {
+    std::ofstream out(cfg);
+    out << R"({"health_file": ")" << health.string() << R"(", "status_period_ms": 100})";
+  }
+  std::filesystem::remove(health);
+  hppm::test::ServerProcess server(
+      {.domain = domain, .args = {"--server-id", "healthy"}, .config = cfg.string(), .maps = ""});
+  ASSERT_TRUE(server.start()) << server.error();
+  std::this_thread::sleep_for(300ms);
+  ASSERT_TRUE(std::filesystem::exists(health));
+  const auto first = std::filesystem::last_write_time(health);
+  std::ifstream in(health);
+  std::string id;
+  in >> id;
+  EXPECT_EQ(id, "healthy");
+  std::this_thread::sleep_for(300ms);
+  EXPECT_GT(std::filesystem::last_write_time(health), first);
+  EXPECT_EQ(server.stop(), 0);
+  std::filesystem::remove(health);
   std::filesystem::remove(cfg);
 }

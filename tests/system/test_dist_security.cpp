@@ -1,6 +1,6 @@
 // A secured domain (issue 10): DDS Security with config/security (governance: discovery,
 // liveliness and every hppm topic protected). Throw-away PKI made at test time with
-// config/security/make-pki.sh in the build folder. Domain ids 58-60.
+// config/security/make-pki.sh in the build folder. Domain ids 68-70.
 //
 // hppmd runs as `server`, the CLI as `planner-client` / `map-operator`; this test process is
 // a participant without any identity (the plain loopback profile).
@@ -23,7 +23,7 @@ using namespace std::chrono_literals;
 
 namespace {
 
-constexpr std::uint32_t kDomain = 58;
+constexpr std::uint32_t kDomain = 68;
 
 std::string pkiDir() {
   return std::string(HPPM_SYSTEST_LOG_DIR) + "/pki-security-" + std::to_string(::getpid());
@@ -61,7 +61,7 @@ class SecuredDomain : public ::testing::Test {
     std::filesystem::remove_all(pkiDir());
     const std::string cmd = std::string("bash ") + HPPM_SOURCE_DIR +
                             "/config/security/make-pki.sh --throwaway --out '" + pkiDir() +
-                            "' --domains 58-60 server:srv planner-client:planner "
+                            "' --domains 68-70 server:srv planner-client:planner "
                             "map-operator:operator > '" +
                             pkiDir() + ".log' 2>&1";
     pki_ok_ = std::system(cmd.c_str()) == 0;
@@ -191,7 +191,7 @@ TEST_F(SecuredDomain, ForeignCertificateIsRefused) {
   std::filesystem::remove_all(rogue);
   ASSERT_EQ(std::system((std::string("bash ") + HPPM_SOURCE_DIR +
                          "/config/security/make-pki.sh --throwaway --out '" + rogue +
-                         "' --domains 58-60 planner-client:planner > /dev/null 2>&1")
+                         "' --domains 68-70 planner-client:planner > /dev/null 2>&1")
                             .c_str()),
             0);
   const std::string cmd = "env CYCLONEDDS_URI='" + secureUri() + "' HPPM_SECURITY_DIR='" + rogue +

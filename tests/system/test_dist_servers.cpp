@@ -1,4 +1,4 @@
-// Several hppmd on one domain, and the client's own defences (issue 10). Domain ids 53-60.
+// Several hppmd on one domain, and the client's own defences (issue 10). Domain ids 63-67.
 //
 //  - ThreeServersEightClients: each request computed by exactly one server, paths identical
 //    to the in-process core (`hppm plan --local`), work spread over the servers.
@@ -149,7 +149,7 @@ std::size_t countLines(const std::string& log, const std::string& what) {
 }  // namespace
 
 TEST(MultiServer, ThreeServersEightClients) {
-  const std::uint32_t domain = 53;
+  const std::uint32_t domain = 63;
   const auto map = loadMap("paper-200-s1");
   const auto queries = loadQueries("paper-200-s1");
   ASSERT_FALSE(queries.empty());
@@ -217,7 +217,7 @@ TEST(MultiServer, ThreeServersEightClients) {
 }
 
 TEST(MultiServer, KillOneServerMidBatch) {
-  const std::uint32_t domain = 54;
+  const std::uint32_t domain = 64;
   const auto map = loadMap("paper-200-s1");
   const auto queries = loadQueries("paper-200-s1");
   const auto local = planLocally(map, queries);
@@ -251,9 +251,17 @@ TEST(MultiServer, KillOneServerMidBatch) {
       futures[c].emplace_back(qi, std::move(f));
     }
   }
-  // Kill k2 while much is outstanding (the batch takes seconds on this machine).
+  // Kill k2 once its status shows work queued or running (much is still outstanding then).
   const std::size_t total = kClients * per_client;
-  std::this_thread::sleep_for(300ms);
+  ASSERT_TRUE(eventually(
+      [&] {
+        for (const auto& s : clients[0].servers()) {
+          if (s.server_id == "k2" && s.queue_depth + s.in_flight > 0) return true;
+        }
+        return false;
+      },
+      30s))
+      << "k2 never had work";
   const auto killed_at = Clock::now();
   servers[1]->signal(SIGKILL);
   EXPECT_EQ(servers[1]->wait(10s), hppm::test::kKilledBySignalBase + SIGKILL);
@@ -305,7 +313,7 @@ TEST(MultiServer, KillOneServerMidBatch) {
 }
 
 TEST(MultiServer, UploadGetsOneVersionOnEveryServerAndLateServerServesIt) {
-  const std::uint32_t domain = 55;
+  const std::uint32_t domain = 65;
   hppm::test::ServerProcess a(serverOptions(domain, "a"));
   hppm::test::ServerProcess b(serverOptions(domain, "b"));
   ASSERT_TRUE(a.start()) << a.error();
@@ -363,7 +371,7 @@ TEST(MultiServer, UploadGetsOneVersionOnEveryServerAndLateServerServesIt) {
 // A participant that reads the victim's requests (no security on this domain) answers each
 // at once with a straight 2-point path through the obstacles, and another poses as a server.
 TEST(ClientDefence, ForgedRepliesAreNeverReturned) {
-  const std::uint32_t domain = 56;
+  const std::uint32_t domain = 66;
   const auto map = loadMap("paper-200-s1");
   const auto queries = loadQueries("paper-200-s1");
   const auto local = planLocally(map, queries);
@@ -454,7 +462,7 @@ TEST(ClientDefence, ForgedRepliesAreNeverReturned) {
 
 // What the client's check costs (printed, not asserted): the same batch with and without it.
 TEST(ClientDefence, CheckCost) {
-  const std::uint32_t domain = 57;
+  const std::uint32_t domain = 67;
   const auto map = loadMap("paper-200-s1");
   const auto queries = loadQueries("paper-200-s1");
   hppm::test::ServerProcess server(serverOptions(domain, "cost", {"--workers", "2"}));

@@ -12,7 +12,7 @@ target_compile_definitions(test_cli_remote PRIVATE HPPM_CLI_PATH="$<TARGET_FILE:
 add_dependencies(test_cli_remote hppm_cli)
 
 # Deployable service (issue 10, dist): persistence, several servers, client defences,
-# DDS Security. Domain ids 50-79.
+# DDS Security. Domain ids 60-79 (50-59: tests/unit/client).
 hppm_add_system_test(NAME test_system_dist
   SOURCES test_dist_persistence.cpp test_dist_servers.cpp test_dist_security.cpp
   LIBS hppm::client hppm::dds hppm::common)
