@@ -14,7 +14,8 @@ COPY . .
 RUN cmake -S . -B /tmp/build -DCMAKE_BUILD_TYPE=Release \
           -DHPPM_BUILD_TESTS=OFF -DHPPM_BUILD_BENCH=OFF \
  && cmake --build /tmp/build -j"$(nproc)" \
- && cmake --install /tmp/build --prefix /opt/hppm
+ && cmake --install /tmp/build --prefix /opt/hppm \
+ && rm -rf /opt/hppm/include /opt/hppm/lib   # build-only: headers, static libraries, CMake package
 
 FROM debian:bookworm-slim AS runtime
 COPY .ci/install-deps.sh /tmp/install-deps.sh
@@ -30,5 +31,12 @@ ENV PATH=/opt/hppm/bin:${PATH} \
 USER hppm:hppm
 WORKDIR /tmp
 STOPSIGNAL SIGTERM
+# Healthy while hppmd's status loop runs and DDS accepts its status: it rewrites the health
+# file after every status publication (status_period_ms, 0.5 s by default). No DDS identity
+# is needed for the check, so it works on a secured domain too. A container started with
+# another entrypoint (the CLI) has no health file: compose disables the check there.
+HEALTHCHECK --interval=10s --timeout=3s --start-period=20s --retries=3 \
+  CMD test -f /tmp/hppmd.health && test $(( $(date +%s) - $(stat -c %Y /tmp/hppmd.health) )) -lt 10
 ENTRYPOINT ["hppmd"]
-CMD ["--config", "/opt/hppm/share/hppm/hppmd.json", "--maps", "/opt/hppm/share/hppm/maps"]
+CMD ["--config", "/opt/hppm/share/hppm/hppmd.json", "--maps", "/opt/hppm/share/hppm/maps", \
+     "--health-file", "/tmp/hppmd.health"]

@@ -41,7 +41,18 @@ install(FILES ${PROJECT_SOURCE_DIR}/config/hppmd.json
               ${PROJECT_SOURCE_DIR}/config/cyclonedds-loopback.xml
               ${PROJECT_SOURCE_DIR}/config/cyclonedds-host.xml
               ${PROJECT_SOURCE_DIR}/config/cyclonedds-container.xml
+              ${PROJECT_SOURCE_DIR}/config/cyclonedds-fleet.xml
         DESTINATION ${CMAKE_INSTALL_DATADIR}/hppm)
+# DDS Security: the secure profile fragment, governance and role grants (public documents;
+# the PKI itself is made per deployment with make-pki.sh and mounted, never installed).
+install(FILES ${PROJECT_SOURCE_DIR}/config/security/cyclonedds-secure.xml
+              ${PROJECT_SOURCE_DIR}/config/security/governance.xml
+              ${PROJECT_SOURCE_DIR}/config/security/role-server.xml
+              ${PROJECT_SOURCE_DIR}/config/security/role-planner-client.xml
+              ${PROJECT_SOURCE_DIR}/config/security/role-map-operator.xml
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/hppm/security)
+install(PROGRAMS ${PROJECT_SOURCE_DIR}/config/security/make-pki.sh
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/hppm/security)
 file(GLOB HPPM_SAMPLE_MAPS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/data/maps/*.map.json
                                              ${PROJECT_SOURCE_DIR}/tests/data/maps/*.queries.json)
 install(FILES ${HPPM_SAMPLE_MAPS} DESTINATION ${CMAKE_INSTALL_DATADIR}/hppm/maps)

@@ -227,6 +227,8 @@ common::Result<ServerConfig> parseConfig(const std::string& json_text,
         parseGridMaps(v, c.grid_maps);
       } else if (key == "map_store") {
         c.map_store = resolve(base_dir, readString(v, key));
+      } else if (key == "health_file") {
+        c.health_file = resolve(base_dir, readString(v, key));
       } else if (key == "map_store_max_bytes") {
         c.map_store_max_bytes = readUint64(v, key, 1, UINT64_MAX);
       } else if (key == "map_versions_kept") {
@@ -330,6 +332,11 @@ common::Result<CommandLine> parseCommandLine(const std::vector<std::string>& arg
       if (!v) return v.status();
       cli.has_map_store = true;
       cli.map_store = v.value();
+    } else if (a == "--health-file") {
+      auto v = value(a);
+      if (!v) return v.status();
+      cli.has_health_file = true;
+      cli.health_file = v.value();
     } else if (a == "--workers") {
       auto v = takeUint(1, 256);
       if (!v) return v.status();
@@ -367,6 +374,7 @@ common::Status applyCommandLine(const CommandLine& cli, ServerConfig& c) {
   if (cli.has_domain) c.domain_id = cli.domain_id;
   if (cli.has_maps) c.map_dir = cli.map_dir;
   if (cli.has_map_store) c.map_store = cli.map_store;
+  if (cli.has_health_file) c.health_file = cli.health_file;
   if (cli.has_workers) c.workers = cli.workers;
   if (cli.has_queue_capacity) c.queue_capacity = cli.queue_capacity;
   if (cli.has_log_level) c.log_level = cli.log_level;
@@ -386,7 +394,8 @@ common::Status applyCommandLine(const CommandLine& cli, ServerConfig& c) {
 std::string usageText() {
   return "usage: hppmd [--config FILE] [--domain N] [--maps DIR] [--workers N]\n"
          "             [--queue-capacity N] [--log-level L] [--server-id ID]\n"
-         "             [--map-store DIR] [--fault-injection] [--ros2] [--help] [--version]\n"
+         "             [--map-store DIR] [--health-file FILE] [--fault-injection] [--ros2]\n"
+         "             [--help] [--version]\n"
          "\n"
          "The HPPM path-planning daemon. Serves plan requests over DDS (Cyclone DDS; honours\n"
          "CYCLONEDDS_URI unless the config names dds_profile). Flags override the config file.\n"
@@ -396,6 +405,7 @@ std::string usageText() {
          "                     MovingAI *.map (grid_maps settings, sidecar FILE.hppm.json)\n"
          "  --map-store DIR    keep uploaded maps in DIR (written before the ack, reloaded\n"
          "                     at start; created when missing)\n"
+         "  --health-file FILE rewritten after every status publication (HEALTHCHECK)\n"
          "  --workers N        worker threads [1, 256]\n"
          "  --queue-capacity N requests accepted but not started before replying busy\n"
          "  --log-level L      trace|debug|info|warn|error|critical|off\n"

@@ -472,7 +472,22 @@ struct Server::Impl {
     }
     if (auto st = status.write(s); !st) {
       errors.error("server status write failed: " + st.toString());
+    } else if (!config.health_file.empty()) {
+      writeHealth(s);
     }
+  }
+
+  /// The health file: its age is what a container HEALTHCHECK tests (the status loop runs
+  /// and DDS accepted the status). Written to a temporary name and renamed.
+  void writeHealth(const dds::ServerStatusMsg& s) {
+    const std::string tmp = config.health_file + ".tmp";
+    if (std::FILE* f = std::fopen(tmp.c_str(), "w")) {
+      std::fprintf(f, "%s %.1f %u %u\n", s.server_id.c_str(), s.uptime_s, s.maps_held,
+                   s.queue_depth);
+      const bool ok = std::fclose(f) == 0;
+      if (ok && std::rename(tmp.c_str(), config.health_file.c_str()) == 0) return;
+    }
+    errors.error("health file " + config.health_file + ": cannot write");
   }
 };
 

@@ -46,11 +46,13 @@ TEST(Config, ReadsEveryField) {
     "map_versions_kept": 4, "max_maps": 6, "log_level": "debug", "status_period_ms": 100,
     "shutdown_grace_ms": 0, "dedupe_window": 8, "max_clients_tracked": 9,
     "fault_injection": true, "map_store": "/tmp/hppm-store", "map_store_max_bytes": 5000000000,
+    "health_file": "/tmp/hppmd.health",
     "_comment": "ignored"})");
   ASSERT_TRUE(r) << r.status().toString();
   const ServerConfig& c = r.value();
   EXPECT_EQ(c.map_store, "/tmp/hppm-store");
   EXPECT_EQ(c.map_store_max_bytes, 5000000000ull);
+  EXPECT_EQ(c.health_file, "/tmp/hppmd.health");
   EXPECT_EQ(c.domain_id, 7u);
   EXPECT_EQ(c.server_id, "s1");
   EXPECT_EQ(c.workers, 3u);
@@ -166,11 +168,12 @@ TEST(Config, CommandLineErrorsNameTheFlag) {
 }
 
 TEST(Config, MapStoreFlagAndBadBytes) {
-  auto cli = parseCommandLine({"--map-store", "/tmp/x-store"});
+  auto cli = parseCommandLine({"--map-store", "/tmp/x-store", "--health-file", "/tmp/h"});
   ASSERT_TRUE(cli) << cli.status().toString();
   ServerConfig c;
   ASSERT_TRUE(applyCommandLine(cli.value(), c));
   EXPECT_EQ(c.map_store, "/tmp/x-store");
+  EXPECT_EQ(c.health_file, "/tmp/h");
   auto bad = parseConfig(R"({"map_store_max_bytes": 0})");
   ASSERT_FALSE(bad);
   EXPECT_NE(bad.status().message().find("map_store_max_bytes"), std::string::npos);

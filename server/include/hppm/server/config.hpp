@@ -68,7 +68,10 @@ struct ServerConfig {
   std::uint32_t dedupe_window = 1024;      ///< remembered (client id, seq) pairs per client
   std::uint32_t max_clients_tracked = 1024;  ///< clients whose dedupe windows are kept (LRU)
   bool fault_injection = false;  ///< serve "fault-<code>" map ids from the fault backend
-  Ros2Config ros2;               ///< the ROS 2 face ("ros2" section; off by default)
+  /// Rewritten (atomically) after every status publication: "<server_id> <uptime_s> <maps>
+  /// <queue_depth>\n". A container HEALTHCHECK tests its age. Empty = none.
+  std::string health_file;
+  Ros2Config ros2;  ///< the ROS 2 face ("ros2" section; off by default)
 };
 
 /// Parses and validates a configuration document. Missing keys keep their defaults.
@@ -98,6 +101,8 @@ struct CommandLine {
   std::string map_dir;
   bool has_map_store = false;
   std::string map_store;  ///< --map-store DIR
+  bool has_health_file = false;
+  std::string health_file;  ///< --health-file FILE
   bool has_workers = false;
   std::uint32_t workers = 0;
   bool has_queue_capacity = false;
