@@ -15,6 +15,7 @@
 #include <atomic>
 #include <chrono>
 #include <cstdlib>
+#include <fstream>
 #include <future>
 #include <map>
 #include <mutex>
@@ -509,5 +510,67 @@ TEST(ClientDefence, CheckCost) {
         "(%zu points in all): median %.1f us, worst %.1f us\n",
         map.name.c_str(), map.circles.size(), prepare_ms, us.size(), points, us[us.size() / 2],
         us.back());
+  }
+}
+
+// Throughput with 1, 2 and 3 servers on this machine (by hand, not in CI):
+//   netns-run build/tests/system/test_system_dist --gtest_also_run_disabled_tests \
+//     --gtest_filter='*Throughput*'
+// The same 2 cores serve every configuration: 1 server x 2 workers, 2 x 1, 3 x 1 (three
+// worker threads on two cores). 8 clients x HPPM_DIST_REQUESTS requests on paper-200-s1,
+// HPPM_DIST_ROUNDS rounds (default 3) each; prints the median and worst requests/s.
+TEST(MultiServer, DISABLED_Throughput) {
+  const std::uint32_t domain = 69;
+  const auto map = loadMap("paper-200-s1");
+  const auto queries = loadQueries("paper-200-s1");
+  const std::size_t per_client = envOr("HPPM_DIST_REQUESTS", 100);
+  const std::size_t rounds = envOr("HPPM_DIST_ROUNDS", 3);
+  std::printf("Throughput: load average %s",
+              [] {
+                std::ifstream in("/proc/loadavg");
+                std::string l;
+                std::getline(in, l);
+                return l + "\n";
+              }()
+                  .c_str());
+  for (int n = 1; n <= 3; ++n) {
+    std::vector<std::unique_ptr<hppm::test::ServerProcess>> servers;
+    for (int i = 0; i < n; ++i) {
+      servers.push_back(std::make_unique<hppm::test::ServerProcess>(
+          serverOptions(domain + 0, "t" + std::to_string(i), {"--workers", n == 1 ? "2" : "1"})));
+      ASSERT_TRUE(servers.back()->start()) << servers.back()->error();
+    }
+    std::vector<Client> clients;
+    for (int c = 0; c < 8; ++c) {
+      clients.push_back(makeClient(domain));
+      ASSERT_TRUE(seesServersHolding(clients.back(), n, map.name));
+    }
+    std::vector<double> rates;
+    for (std::size_t r = 0; r < rounds; ++r) {
+      const auto t0 = Clock::now();
+      std::vector<std::thread> threads;
+      std::atomic<std::size_t> ok{0};
+      for (int c = 0; c < 8; ++c) {
+        threads.emplace_back([&, c] {
+          std::vector<std::future<PlanResult>> fs;
+          for (std::size_t i = 0; i < per_client; ++i) {
+            const auto& q = queries[(c * per_client + i) % queries.size()];
+            fs.push_back(
+                clients[c].planAsync({map.name, 0, q.start, q.goal, fixedOptions()}, 300s));
+          }
+          for (auto& f : fs) ok += f.get().status == StatusCode::Ok ? 1 : 0;
+        });
+      }
+      for (auto& t : threads) t.join();
+      const double s = std::chrono::duration<double>(Clock::now() - t0).count();
+      rates.push_back(8.0 * per_client / s);
+      EXPECT_EQ(ok.load(), 8 * per_client);
+    }
+    std::sort(rates.begin(), rates.end());
+    std::printf(
+        "Throughput: %d server(s) x %d worker(s): median %.0f requests/s, worst %.0f "
+        "(%zu rounds of 8 x %zu)\n",
+        n, n == 1 ? 2 : 1, rates[rates.size() / 2], rates.front(), rounds, per_client);
+    for (auto& s : servers) EXPECT_EQ(s->stop(), 0);
   }
 }
