@@ -45,6 +45,7 @@ PlanRequestMsg someRequest() {
   r.request.options.obstacle_repulsion = 0.5;
   r.request.options.wall_repulsion = 0.25;
   r.request.options.initial_step = 0.01;
+  r.target_server = "hppmd-2";
   return r;
 }
 
@@ -145,6 +146,7 @@ TEST(Convert, PlanRequestRoundTrip) {
   EXPECT_EQ(a.obstacle_repulsion, b.obstacle_repulsion);
   EXPECT_EQ(a.wall_repulsion, b.wall_repulsion);
   EXPECT_EQ(a.initial_step, b.initial_step);
+  EXPECT_EQ(out.target_server, "hppmd-2");
 }
 
 TEST(Convert, PlanReplyRoundTrip) {
@@ -191,6 +193,9 @@ TEST(Convert, ServerStatusRoundTrip) {
   in.latency_p90_ms = 2.0;
   in.latency_p99_ms = 3.0;
   in.shutting_down = true;
+  in.in_flight = 2;
+  in.maps = {{"a", 3, 0x0123456789abcdefull}, {"b/c", 1, 7}};
+  in.maps_listed_all = false;
   WireHolder<hppm_idl_ServerStatus> w;
   ASSERT_TRUE(toWire(in, w).isOk());
   ServerStatusMsg out;
@@ -200,6 +205,45 @@ TEST(Convert, ServerStatusRoundTrip) {
   EXPECT_EQ(out.requests_rejected, 5u);
   EXPECT_EQ(out.latency_p99_ms, 3.0);
   EXPECT_TRUE(out.shutting_down);
+  EXPECT_EQ(out.in_flight, 2u);
+  ASSERT_EQ(out.maps.size(), 2u);
+  EXPECT_EQ(out.maps[0].map_id, "a");
+  EXPECT_EQ(out.maps[0].version, 3u);
+  EXPECT_EQ(out.maps[0].digest, 0x0123456789abcdefull);
+  EXPECT_EQ(out.maps[1].map_id, "b/c");
+  EXPECT_FALSE(out.maps_listed_all);
+  // Over the bound: refused by name, never cut silently.
+  in.maps.resize(kMaxStatusMaps + 1, {"x", 1, 1});
+  WireHolder<hppm_idl_ServerStatus> big;
+  const auto st = toWire(in, big);
+  EXPECT_EQ(st.code(), StatusCode::RequestTooLarge);
+  EXPECT_NE(st.message().find("maps"), std::string::npos) << st.message();
+}
+
+TEST(Convert, AckAndEntryCarryServerIdAndGridCover) {
+  MapUploadAckMsg ack;
+  ack.client_id = someId();
+  ack.seq = 9;
+  ack.map_id = "m";
+  ack.version = 4;
+  ack.server_id = "hppmd-3";
+  WireHolder<hppm_idl_MapUploadAck> wa;
+  ASSERT_TRUE(toWire(ack, wa).isOk());
+  MapUploadAckMsg back;
+  ASSERT_TRUE(fromWire(wa.sample, Limits{}, back).isOk());
+  EXPECT_EQ(back.server_id, "hppmd-3");
+  EXPECT_EQ(back.version, 4u);
+  MapEntryMsg e;
+  e.version = 2;
+  e.map = someMap();
+  e.map.name = "g";
+  e.grid_cover = true;
+  WireHolder<hppm_idl_MapEntry> we;
+  ASSERT_TRUE(toWire(e, we).isOk());
+  MapEntryMsg eb;
+  ASSERT_TRUE(fromWire(we.sample, Limits{}, eb).isOk());
+  EXPECT_TRUE(eb.grid_cover);
+  EXPECT_EQ(eb.version, 2u);
 }
 
 TEST(Convert, NonFiniteRequestFieldsAreNamed) {
