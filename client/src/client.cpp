@@ -775,6 +775,7 @@ std::vector<ServerInfo> Client::servers() const {
   for (const auto& [sid, s] : impl_->servers) {
     out.push_back(toInfo(s.status));
     out.back().alive = s.alive;
+    out.back().ready = impl_->usable.count(sid) > 0;
   }
   return out;
 }

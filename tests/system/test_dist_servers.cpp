@@ -241,28 +241,34 @@ TEST(MultiServer, KillOneServerMidBatch) {
   for (int c = 0; c < kClients; ++c) {
     clients.push_back(makeClient(domain, o));
     ASSERT_TRUE(seesServersHolding(clients.back(), 3, map.name));
+    // All three take requests from this client (matched both ways), so k2 gets a share.
+    ASSERT_TRUE(eventually(
+        [&] {
+          std::size_t ready = 0;
+          for (const auto& s : clients.back().servers()) ready += s.ready ? 1 : 0;
+          return ready == 3;
+        },
+        20s));
   }
   std::atomic<std::size_t> completed{0};
+  std::atomic<std::size_t> answered{0};
   std::vector<std::vector<std::pair<std::size_t, std::future<PlanResult>>>> futures(kClients);
   for (int c = 0; c < kClients; ++c) {
     for (std::size_t i = 0; i < per_client; ++i) {
       const std::size_t qi = (c * per_client + i) % queries.size();
       const auto& q = queries[qi];
-      auto f = clients[c].planAsync({map.name, 0, q.start, q.goal, fixedOptions()}, 120s);
-      futures[c].emplace_back(qi, std::move(f));
+      auto promise = std::make_shared<std::promise<PlanResult>>();
+      futures[c].emplace_back(qi, promise->get_future());
+      clients[c].planAsync({map.name, 0, q.start, q.goal, fixedOptions()}, 120s,
+                           [promise, &answered](PlanResult r) {
+                             ++answered;
+                             promise->set_value(std::move(r));
+                           });
     }
   }
-  // Kill k2 once its status shows work queued or running (much is still outstanding then).
+  // Kill k2 once a tenth of the batch is answered: most of its share is still outstanding.
   const std::size_t total = kClients * per_client;
-  ASSERT_TRUE(eventually(
-      [&] {
-        for (const auto& s : clients[0].servers()) {
-          if (s.server_id == "k2" && s.queue_depth + s.in_flight > 0) return true;
-        }
-        return false;
-      },
-      30s))
-      << "k2 never had work";
+  ASSERT_TRUE(eventually([&] { return answered.load() >= total / 10; }, 60s));
   const auto killed_at = Clock::now();
   servers[1]->signal(SIGKILL);
   EXPECT_EQ(servers[1]->wait(10s), hppm::test::kKilledBySignalBase + SIGKILL);

@@ -144,7 +144,8 @@ struct ServerInfo {
     std::uint64_t digest = 0;
   };
   std::vector<Held> maps;
-  bool alive = true;  ///< servers(): false once lost (kept until it comes back or restarts)
+  bool alive = true;   ///< servers(): false once lost (kept until it comes back or restarts)
+  bool ready = false;  ///< servers(): takes requests now (alive, not stopping, matched)
 };
 
 /// Client of hppmd. Move-only; destroying it completes every waiting call with Cancelled.
