@@ -14,6 +14,7 @@ option(HPPM_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(HPPM_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(HPPM_BUILD_OMPL_BENCH "Build the OMPL comparison benchmark (needs libompl-dev)" ON)
 option(HPPM_SANITIZE "Sanitizer set: '', 'address' (ASan+UBSan) or 'thread'" "")
+option(HPPM_BUILD_FUZZ "Build the libFuzzer harnesses of tests/fuzz (clang; ASan+UBSan)" OFF)
 
 include(GNUInstallDirs)
 
@@ -25,8 +26,14 @@ target_compile_options(hppm_warnings INTERFACE
   $<$<COMPILE_LANGUAGE:CXX>:-Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor
   -Werror=unused-result>)
 
-if(HPPM_SANITIZE STREQUAL "address")
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+# Sanitizer lanes (.ci/sanitizers.sh): every UBSan finding is fatal, like every ASan one.
+if(HPPM_BUILD_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined
+                      -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+elseif(HPPM_SANITIZE STREQUAL "address")
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 elseif(HPPM_SANITIZE STREQUAL "thread")
   add_compile_options(-fsanitize=thread)
@@ -46,7 +53,7 @@ add_subdirectory(idl)
 add_subdirectory(server)
 add_subdirectory(client)
 
-if(HPPM_BUILD_TESTS OR HPPM_BUILD_BENCH)
+if(HPPM_BUILD_TESTS OR HPPM_BUILD_BENCH OR HPPM_BUILD_FUZZ)
   enable_testing()
   add_subdirectory(tests)
 endif()

@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Installs the Debian (bookworm) packages hppm needs to build, test and run, if missing.
 # Used by the README commands, .ci/run and docker/Dockerfile: the one set-up step.
-#   HPPM_DEPS=runtime  only what hppmd/hppm need at run time (the container's runtime stage)
+#   HPPM_DEPS=runtime     only what hppmd/hppm need at run time (the container's runtime stage)
+#   HPPM_DEPS=sanitizers  the extra for the sanitizer lanes (.ci/sanitizers.sh): clang and
+#                         its runtime libraries (libFuzzer)
 set -euo pipefail
 
 build_pkgs=(cmake make g++ pkg-config git
@@ -10,8 +12,13 @@ build_pkgs=(cmake make g++ pkg-config git
             libgtest-dev libgmock-dev libbenchmark-dev libompl-dev librsvg2-bin
             clang-format-14)
 runtime_pkgs=(libddsc0debian libspdlog1.10 libfmt9 libyaml-cpp0.7 libpng16-16)
+sanitizer_pkgs=(clang-14 libclang-rt-14-dev)
 
-if [[ "${HPPM_DEPS:-build}" == runtime ]]; then pkgs=("${runtime_pkgs[@]}"); else pkgs=("${build_pkgs[@]}"); fi
+case "${HPPM_DEPS:-build}" in
+  runtime) pkgs=("${runtime_pkgs[@]}") ;;
+  sanitizers) pkgs=("${sanitizer_pkgs[@]}") ;;
+  *) pkgs=("${build_pkgs[@]}") ;;
+esac
 
 missing=()
 for p in "${pkgs[@]}"; do

@@ -11,6 +11,7 @@ add_library(hppm_server_core STATIC
   src/log_format.cpp
   src/map_registry.cpp
   src/map_store.cpp
+  src/memory_meter.cpp
   src/planner_backend.cpp
   src/rate_limiter.cpp
   src/request_id.cpp

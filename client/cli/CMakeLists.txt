@@ -12,6 +12,7 @@ add_executable(hppm_cli
   status_command.cpp
   maps_command.cpp
   grid_support.cpp
+  interrupt.cpp
 )
 set_target_properties(hppm_cli PROPERTIES OUTPUT_NAME hppm)
 target_compile_definitions(hppm_cli PRIVATE HPPM_VERSION="${PROJECT_VERSION}")

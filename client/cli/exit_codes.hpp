@@ -12,7 +12,9 @@ enum ExitCode : int {
   kExitBadInput = 3,     ///< a map or query file cannot be read or is invalid
   kExitOutputError = 4,  ///< an output file (e.g. --svg) cannot be written
   kExitUnavailable = 5,  ///< no hppmd server answered in time (remote subcommands)
+  kExitServerLost = 6,   ///< the server went away (or began shutting down) mid-batch
   kExitInternal = 9,     ///< a bug: an unexpected internal error
+  // 130 / 143 (128 + signal): `hppm plan` interrupted by SIGINT / SIGTERM (interrupt.hpp).
 };
 
 /// The exit-code table as printed by `hppm --help`.
@@ -23,7 +25,11 @@ inline constexpr const char* kExitCodeHelp =
     "  2  usage error (unknown flag, malformed value, option out of range)\n"
     "  3  map or query file unreadable or invalid (the message names the field)\n"
     "  4  an output file (--svg) cannot be written\n"
-    "  5  no hppmd server answered in time (remote subcommands)\n"
+    "  5  no hppmd server answered in time (remote subcommands); nothing was planned\n"
+    "  6  the server was lost or began shutting down mid-batch: the results that arrived\n"
+    "     are printed, every other query is reported shutting_down with the reason\n"
+    "  130, 143  hppm plan interrupted by SIGINT / SIGTERM: complete results printed, the\n"
+    "     rest reported cancelled\n"
     "  9  internal error\n";
 
 }  // namespace hppm::cli

@@ -1,5 +1,9 @@
 // `hppm plan`: argument parsing, input loading and dispatch (local or through hppmd).
+#include <atomic>
+#include <chrono>
+#include <csignal>
 #include <iostream>
+#include <memory>
 #include <thread>
 
 #include "args.hpp"
@@ -7,6 +11,7 @@
 #include "exit_codes.hpp"
 #include "grid_support.hpp"
 #include "hppm/common/map_io.hpp"
+#include "interrupt.hpp"
 #include "plan_support.hpp"
 
 namespace hppm::cli {
@@ -52,8 +57,10 @@ void printPlanHelp(std::ostream& out) {
       << "  (--robot-radius is required)\n"
          "\n"
          "Exit status: 0 every query ok; 1 some query not ok; 2 usage error; 3 bad map or\n"
-         "query file; 4 --svg cannot be written; 5 no server answered; 9 internal error\n"
-         "(see hppm --help).\n";
+         "query file; 4 --svg cannot be written; 5 no server answered; 6 server lost\n"
+         "mid-batch; 9 internal error; 130/143 interrupted by SIGINT/SIGTERM (see hppm --help).\n"
+         "Results are printed as they complete, in query order. On SIGINT/SIGTERM the complete\n"
+         "results are printed and the rest reported cancelled (a second signal ends at once).\n";
 }
 
 PlanArgs parsePlanArgs(const std::vector<std::string>& args, bool& help) {
@@ -168,17 +175,43 @@ int runLocalPlan(const PlanArgs& args) {
     queries.push_back({*args.start, *args.goal});
   }
 
-  if (grid) {
-    const std::vector<PlanResult> results = planLocally(*grid, queries, args);
-    return reportResults(map.value(), queries, results, args, std::cout, std::cerr, grid.get());
+  std::shared_ptr<const PreparedMap> prepared;
+  if (!grid) {
+    auto built = PreparedMap::build(map.value());
+    if (!built) {
+      std::cerr << "hppm: error: " << args.map << ": " << built.status().message() << "\n";
+      return kExitBadInput;
+    }
+    prepared = std::move(built).value();
   }
-  auto prepared = PreparedMap::build(map.value());
-  if (!prepared) {
-    std::cerr << "hppm: error: " << args.map << ": " << prepared.status().message() << "\n";
-    return kExitBadInput;
+  // Results print as they complete (in query order); SIGINT/SIGTERM cancels the queries
+  // still running, which are then reported cancelled.
+  InterruptGuard interrupt;
+  ResultPrinter printer(map.value(), queries, args, std::cout);
+  CancelToken cancel;
+  std::atomic<bool> done{false};
+  std::thread planner([&] {
+    if (grid) {
+      (void)planLocally(*grid, queries, args, &printer, cancel);
+    } else {
+      (void)planLocally(*prepared, queries, args, &printer, cancel);
+    }
+    done.store(true);
+  });
+  int signal = 0;
+  while (!done.load()) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    if (signal == 0 && (signal = InterruptGuard::received()) != 0) cancel.cancel();
   }
-  const std::vector<PlanResult> results = planLocally(*prepared.value(), queries, args);
-  return reportResults(map.value(), queries, results, args, std::cout, std::cerr);
+  planner.join();
+  if (signal == 0) signal = InterruptGuard::received();
+  const int code = printer.finish(StatusCode::Internal, "no result", std::cerr, grid.get());
+  if (signal != 0) {
+    std::cerr << "hppm plan: interrupted by " << (signal == SIGINT ? "SIGINT" : "SIGTERM")
+              << ": queries not yet started were cancelled\n";
+    return interruptedExitCode(signal);
+  }
+  return code;
 }
 
 int runPlan(const GlobalOptions& global, const std::vector<std::string>& argv) {

@@ -23,10 +23,15 @@ double msSince(Clock::time_point t0) {
 // A request plan() refuses (start/goal not free, non-finite...) comes back as this query's
 // result; the batch goes on.
 PlanResult planOne(const PreparedMap* map, const GridMap* grid, const Query& query,
-                   const PlannerOptions& options, TaskExecutor& executor) {
+                   const PlannerOptions& options, TaskExecutor& executor,
+                   const CancelToken& cancel) {
+  if (cancel.cancelled()) {  // interrupted before this query started: not planned
+    return failedResult({StatusCode::Cancelled, "not planned: hppm was interrupted"},
+                        options.strategy);
+  }
   const auto t0 = Clock::now();
   // The query's one deadline: its budget from its start.
-  const StopCondition stop(StopCondition::deadlineAfter(t0, options.deadline_ms), CancelToken{});
+  const StopCondition stop(StopCondition::deadlineAfter(t0, options.deadline_ms), cancel);
   PlanResult result;
   try {
     const PlanRequest request{query.start, query.goal, options};
@@ -48,7 +53,8 @@ PlanResult planOne(const PreparedMap* map, const GridMap* grid, const Query& que
 namespace {
 
 std::vector<PlanResult> planAll(const PreparedMap* map, const GridMap* grid,
-                                const std::vector<Query>& queries, const PlanArgs& args) {
+                                const std::vector<Query>& queries, const PlanArgs& args,
+                                ResultPrinter* printer, const CancelToken& cancel) {
   // N threads = the calling thread + N-1 workers (WorkerPool::runAll lets the caller help).
   std::unique_ptr<TaskExecutor> executor;
   if (args.threads <= 1) {
@@ -60,8 +66,13 @@ std::vector<PlanResult> planAll(const PreparedMap* map, const GridMap* grid,
   std::vector<std::function<void()>> tasks;
   tasks.reserve(queries.size());
   for (std::size_t i = 0; i < queries.size(); ++i) {
-    tasks.push_back(
-        [&, i] { results[i] = planOne(map, grid, queries[i], args.options, *executor); });
+    tasks.push_back([&, i] {
+      results[i] = planOne(map, grid, queries[i], args.options, *executor, cancel);
+      if (results[i].status == StatusCode::Cancelled && results[i].message.empty()) {
+        results[i].message = "cancelled before it completed (hppm was interrupted)";
+      }
+      if (printer != nullptr) printer->add(i, results[i]);
+    });
   }
   executor->runAll(tasks);
   return results;
@@ -70,13 +81,15 @@ std::vector<PlanResult> planAll(const PreparedMap* map, const GridMap* grid,
 }  // namespace
 
 std::vector<PlanResult> planLocally(const PreparedMap& map, const std::vector<Query>& queries,
-                                    const PlanArgs& args) {
-  return planAll(&map, nullptr, queries, args);
+                                    const PlanArgs& args, ResultPrinter* printer,
+                                    const CancelToken& cancel) {
+  return planAll(&map, nullptr, queries, args, printer, cancel);
 }
 
 std::vector<PlanResult> planLocally(const GridMap& map, const std::vector<Query>& queries,
-                                    const PlanArgs& args) {
-  return planAll(nullptr, &map, queries, args);
+                                    const PlanArgs& args, ResultPrinter* printer,
+                                    const CancelToken& cancel) {
+  return planAll(nullptr, &map, queries, args, printer, cancel);
 }
 
 }  // namespace hppm::cli

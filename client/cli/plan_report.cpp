@@ -29,72 +29,116 @@ std::string point(Vec2 p) {
   return out;
 }
 
-void printHuman(std::ostream& out, const Map& map, const std::vector<Query>& queries,
-                const std::vector<PlanResult>& results, const PlanArgs& args) {
-  out << "map " << escapeNonPrintable(map.name) << ": " << map.circles.size() << " circles, bounds "
-      << point(map.bounds.min) << " - " << point(map.bounds.max) << ", robot radius "
-      << num("%g", map.robot_radius) << "; strategy " << strategyName(args.options.strategy)
-      << "\n";
-  std::size_t ok = 0;
-  double total_ms = 0.0;
-  for (std::size_t i = 0; i < results.size(); ++i) {
-    const PlanResult& r = results[i];
-    total_ms += r.time_ms;
-    out << "query " << i << ": " << statusName(r.status) << "  " << point(queries[i].start)
-        << " -> " << point(queries[i].goal);
-    if (r.status == StatusCode::Ok) {
-      ++ok;
-      const double straight = distance(queries[i].start, queries[i].goal);
-      out << "  length " << num("%.6f", r.length);
-      if (straight > 0) out << " (" << num("%.3f", r.length / straight) << " x straight line)";
-      out << ", " << r.path.size() << " vertices";
-    }
-    out << ", " << r.steps << " steps, " << num("%.3f", r.time_ms) << " ms";
-    if (!r.message.empty()) out << "\n  " << escapeNonPrintable(r.message);
-    out << "\n";
+std::string humanHeader(const Map& map, const PlanArgs& args) {
+  std::string out = "map " + escapeNonPrintable(map.name) + ": " +
+                    std::to_string(map.circles.size()) + " circles, bounds ";
+  out += point(map.bounds.min);
+  out += " - ";
+  out += point(map.bounds.max);
+  out += ", robot radius " + num("%g", map.robot_radius) + "; strategy ";
+  out += strategyName(args.options.strategy);
+  return out;
+}
+
+std::string humanLine(std::size_t i, const Query& q, const PlanResult& r) {
+  std::string out = "query " + std::to_string(i) + ": " + std::string(statusName(r.status));
+  out += "  ";
+  out += point(q.start);
+  out += " -> ";
+  out += point(q.goal);
+  if (r.status == StatusCode::Ok) {
+    const double straight = distance(q.start, q.goal);
+    out += "  length " + num("%.6f", r.length);
+    if (straight > 0) out += " (" + num("%.3f", r.length / straight) + " x straight line)";
+    out += ", " + std::to_string(r.path.size()) + " vertices";
   }
-  if (results.size() > 1) {
-    out << "summary: " << ok << "/" << results.size() << " ok, " << num("%.3f", total_ms)
-        << " ms planning in total\n";
-  }
+  out += ", " + std::to_string(r.steps) + " steps, " + num("%.3f", r.time_ms) + " ms";
+  if (!r.message.empty()) out += "\n  " + escapeNonPrintable(r.message);
+  return out;
 }
 
 }  // namespace
 
-int reportResults(const Map& map, const std::vector<Query>& queries,
-                  const std::vector<PlanResult>& results, const PlanArgs& args, std::ostream& out,
-                  std::ostream& err, const GridMap* grid) {
-  if (args.json) {
-    for (const PlanResult& r : results) out << pathResultJson(r) << "\n";
-  } else {
-    printHuman(out, map, queries, results, args);
-  }
-  out.flush();
+ResultPrinter::ResultPrinter(const Map& map, const std::vector<Query>& queries,
+                             const PlanArgs& args, std::ostream& out)
+    : map_(map), queries_(queries), args_(args), out_(out), results_(queries.size()) {
+  if (!args_.json) out_ << humanHeader(map_, args_) << "\n" << std::flush;
+}
 
-  int code = kExitOk;
-  for (const PlanResult& r : results) {
-    if (r.status != StatusCode::Ok) code = kExitQueryFailed;
-  }
+void ResultPrinter::add(std::size_t i, PlanResult result) {
+  std::lock_guard lock(mutex_);
+  if (i >= results_.size() || results_[i]) return;
+  results_[i] = std::move(result);
+  printDue();
+}
 
-  if (!args.svg_file.empty()) {
+bool ResultPrinter::has(std::size_t i) const {
+  std::lock_guard lock(mutex_);
+  return i < results_.size() && results_[i].has_value();
+}
+
+std::size_t ResultPrinter::printed() const {
+  std::lock_guard lock(mutex_);
+  return printed_;
+}
+
+void ResultPrinter::printDue() {
+  bool any = false;
+  for (; printed_ < results_.size() && results_[printed_]; ++printed_) {
+    const PlanResult& r = *results_[printed_];
+    total_ms_ += r.time_ms;
+    if (r.status == StatusCode::Ok) ++ok_;
+    if (args_.json) {
+      out_ << pathResultJson(r) << "\n";
+    } else {
+      out_ << humanLine(printed_, queries_[printed_], r) << "\n";
+    }
+    any = true;
+  }
+  if (any) out_.flush();
+}
+
+int ResultPrinter::finish(StatusCode status, const std::string& message, std::ostream& err,
+                          const GridMap* grid) {
+  std::lock_guard lock(mutex_);
+  for (auto& r : results_) {
+    if (!r) r = failedResult({status, message}, args_.options.strategy);
+  }
+  printDue();
+  if (!args_.json && results_.size() > 1) {
+    out_ << "summary: " << ok_ << "/" << results_.size() << " ok, " << num("%.3f", total_ms_)
+         << " ms planning in total\n";
+  }
+  out_.flush();
+
+  int code = ok_ == results_.size() ? kExitOk : kExitQueryFailed;
+  if (!args_.svg_file.empty()) {
     std::vector<SvgQuery> drawn;
-    drawn.reserve(queries.size());
-    for (std::size_t i = 0; i < queries.size(); ++i) {
-      drawn.push_back({queries[i].start, queries[i].goal, &results[i]});
+    drawn.reserve(queries_.size());
+    for (std::size_t i = 0; i < queries_.size(); ++i) {
+      drawn.push_back({queries_[i].start, queries_[i].goal, &*results_[i]});
     }
     SvgOptions options;
     if (grid != nullptr) {
       options.grid = &grid->grid();
       options.grid_unknown = grid->unknownPolicy();
     }
-    options.title = map.name + "  (" + std::string(strategyName(args.options.strategy)) + ")";
-    if (const Status s = writeTextFile(args.svg_file, renderSvg(map, drawn, options)); !s) {
+    options.title = map_.name + "  (" + std::string(strategyName(args_.options.strategy)) + ")";
+    if (const Status s = writeTextFile(args_.svg_file, renderSvg(map_, drawn, options)); !s) {
       err << "hppm: error: " << s.message() << "\n";
       return kExitOutputError;
     }
-    if (!args.json) out << "svg written to " << args.svg_file << "\n";
+    if (!args_.json) out_ << "svg written to " << args_.svg_file << "\n";
   }
   return code;
+}
+
+int reportResults(const Map& map, const std::vector<Query>& queries,
+                  const std::vector<PlanResult>& results, const PlanArgs& args, std::ostream& out,
+                  std::ostream& err, const GridMap* grid) {
+  ResultPrinter printer(map, queries, args, out);
+  for (std::size_t i = 0; i < results.size(); ++i) printer.add(i, results[i]);
+  return printer.finish(StatusCode::Internal, "no result", err, grid);
 }
 
 }  // namespace hppm::cli

@@ -235,6 +235,8 @@ common::Result<ServerConfig> parseConfig(const std::string& json_text,
         c.map_versions_kept = readUint(v, key, 1, 100);
       } else if (key == "max_maps") {
         c.max_maps = readUint(v, key, 1, 100000);
+      } else if (key == "max_map_memory_mib") {
+        c.max_map_memory_mib = readUint(v, key, 1, 1048576);
       } else if (key == "log_level") {
         c.log_level = readString(v, key);
       } else if (key == "status_period_ms") {

@@ -1,6 +1,7 @@
 #include "hppm/server/map_registry.hpp"
 
 #include <algorithm>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -10,16 +11,29 @@
 #include "hppm/common/grid_sidecar.hpp"
 #include "hppm/common/map_id.hpp"
 #include "hppm/common/map_io.hpp"
+#include "hppm/server/memory_meter.hpp"
 
 namespace hppm::server {
 
 using common::Status;
 using common::StatusCode;
 
-MapRegistry::MapRegistry(std::size_t versions_kept, std::size_t max_maps, std::uint32_t max_circles)
+MapRegistry::MapRegistry(std::size_t versions_kept, std::size_t max_maps, std::uint32_t max_circles,
+                         std::uint64_t max_bytes)
     : versions_kept_(std::max<std::size_t>(1, versions_kept)),
       max_maps_(std::max<std::size_t>(1, max_maps)),
-      max_circles_(max_circles) {}
+      max_circles_(max_circles),
+      max_bytes_(max_bytes) {}
+
+namespace {
+
+std::string mib(std::uint64_t bytes) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.1f MiB", static_cast<double>(bytes) / (1024.0 * 1024.0));
+  return std::to_string(bytes) + " bytes (" + buf + ")";
+}
+
+}  // namespace
 
 common::Result<MapVersion> MapRegistry::add(common::Map map, std::uint32_t version) {
   // The map's name is its id: the one map-id rule, for uploads, preloaded files and ROS maps.
@@ -30,13 +44,18 @@ common::Result<MapVersion> MapRegistry::add(common::Map map, std::uint32_t versi
                                                    std::to_string(map.circles.size()) + ")"};
   }
   std::string id = map.name;
+  // The version's bytes: the circles and name it arrived with (moved into the PreparedMap)
+  // plus everything preparing it allocated and kept.
+  const std::size_t given = map.circles.capacity() * sizeof(common::Circle) + map.name.capacity();
+  const AllocationMeter meter;
   auto prepared = common::PreparedMap::build(std::move(map));
   if (!prepared) return prepared.status();
-  return store(std::move(id), Held{prepared.value(), nullptr}, version);
+  const std::size_t bytes = given + meter.retained();
+  return store(std::move(id), Held{prepared.value(), nullptr, bytes}, version);
 }
 
 common::Result<MapVersion> MapRegistry::addGrid(std::shared_ptr<const common::GridMap> grid,
-                                                std::uint32_t version) {
+                                                std::uint32_t version, std::size_t bytes) {
   if (!grid) return Status{StatusCode::InvalidMap, "grid: no grid map given"};
   const common::Map& map = grid->prepared().map();
   if (Status s = common::validateMapId(map.name, "name", StatusCode::InvalidMap); !s) return s;
@@ -46,9 +65,15 @@ common::Result<MapVersion> MapRegistry::addGrid(std::shared_ptr<const common::Gr
                       " circles, at most " + std::to_string(max_circles_) +
                       " allowed (limits.max_circles)"};
   }
+  if (bytes == 0) {
+    // Not measured by the caller: the cells, and for each circle the circle itself, its grown
+    // copy, its normalised copy and the index cells (~4 circles' worth).
+    bytes = grid->grid().cells.size() + map.circles.size() * 4 * sizeof(common::Circle) +
+            map.circles.size() * 64;
+  }
   std::string id = map.name;
   auto prepared = grid->preparedPtr();
-  return store(std::move(id), Held{std::move(prepared), std::move(grid)}, version);
+  return store(std::move(id), Held{std::move(prepared), std::move(grid), bytes}, version);
 }
 
 common::Result<MapVersion> MapRegistry::store(std::string id, Held held, std::uint32_t version) {
@@ -74,9 +99,36 @@ common::Result<MapVersion> MapRegistry::store(std::string id, Held held, std::ui
                                                       std::to_string(newest) + " (got " +
                                                       std::to_string(version) + "; 0 = next)"};
   }
+  if (max_bytes_ > 0) {
+    // What the held versions use once this one is in and the oldest evicted.
+    std::uint64_t evicted = 0;
+    if (versions.size() + 1 > versions_kept_) {
+      auto v = versions.begin();
+      for (std::size_t k = versions.size() + 1; k > versions_kept_; --k, ++v)
+        evicted += v->second.bytes;
+    }
+    const std::uint64_t after = held_bytes_ - evicted + held.bytes;
+    if (held.bytes > max_bytes_ || after > max_bytes_) {
+      if (versions.empty()) maps_.erase(it);
+      if (held.bytes > max_bytes_) {
+        return Status{StatusCode::RequestTooLarge, "map memory: this map needs " + mib(held.bytes) +
+                                                       " prepared, over the whole budget of " +
+                                                       mib(max_bytes_) + " (max_map_memory_mib)"};
+      }
+      return Status{StatusCode::MapMemoryFull,
+                    "map memory: this map needs " + mib(held.bytes) + " prepared; the " +
+                        std::to_string(maps_.size()) + " map ids held use " +
+                        mib(held_bytes_ - evicted) + " of the budget of " + mib(max_bytes_) +
+                        " (max_map_memory_mib)"};
+    }
+  }
+  held_bytes_ += held.bytes;
   versions.emplace(version, held);
-  while (versions.size() > versions_kept_) versions.erase(versions.begin());
-  return MapVersion{id, version, std::move(held.map), std::move(held.grid)};
+  while (versions.size() > versions_kept_) {
+    held_bytes_ -= versions.begin()->second.bytes;
+    versions.erase(versions.begin());
+  }
+  return MapVersion{id, version, std::move(held.map), std::move(held.grid), held.bytes};
 }
 
 common::Result<MapVersion> MapRegistry::find(const std::string& id, std::uint32_t version) const {
@@ -88,7 +140,7 @@ common::Result<MapVersion> MapRegistry::find(const std::string& id, std::uint32_
   const auto& versions = it->second;
   if (version == 0) {
     const auto& newest = *versions.rbegin();
-    return MapVersion{id, newest.first, newest.second.map, newest.second.grid};
+    return MapVersion{id, newest.first, newest.second.map, newest.second.grid, newest.second.bytes};
   }
   auto v = versions.find(version);
   if (v == versions.end()) {
@@ -101,7 +153,7 @@ common::Result<MapVersion> MapRegistry::find(const std::string& id, std::uint32_
         StatusCode::MapVersionMismatch,
         "map \"" + id + "\" version " + std::to_string(version) + " not held (held: " + held + ")"};
   }
-  return MapVersion{id, v->first, v->second.map, v->second.grid};
+  return MapVersion{id, v->first, v->second.map, v->second.grid, v->second.bytes};
 }
 
 std::vector<MapVersion> MapRegistry::list() const {
@@ -111,7 +163,7 @@ std::vector<MapVersion> MapRegistry::list() const {
   for (const auto& [id, versions] : maps_) {
     if (versions.empty()) continue;
     const auto& newest = *versions.rbegin();
-    out.push_back({id, newest.first, newest.second.map, newest.second.grid});
+    out.push_back({id, newest.first, newest.second.map, newest.second.grid, newest.second.bytes});
   }
   return out;
 }
@@ -119,6 +171,11 @@ std::vector<MapVersion> MapRegistry::list() const {
 std::size_t MapRegistry::size() const {
   std::lock_guard lock(mutex_);
   return maps_.size();
+}
+
+std::uint64_t MapRegistry::heldBytes() const {
+  std::lock_guard lock(mutex_);
+  return held_bytes_;
 }
 
 namespace {
@@ -176,12 +233,14 @@ PreloadOutcome loadGrid(MapRegistry& registry, const std::filesystem::path& file
     o.status = grid.status();
     return o;
   }
+  const std::size_t cells = grid.value().cells.capacity();
+  const AllocationMeter meter;
   auto map = common::GridMap::build(std::move(grid).value(), options);
   if (!map) {
     o.status = Status{map.status().code(), o.file + ": " + map.status().message()};
     return o;
   }
-  auto added = registry.addGrid(std::move(map).value());
+  auto added = registry.addGrid(std::move(map).value(), 0, cells + meter.retained());
   if (added) {
     o.map = added.value();
   } else {

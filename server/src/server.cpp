@@ -146,7 +146,8 @@ struct Server::Impl {
         status(std::move(st)),
         stop_guard(std::move(g)),
         waitset(std::move(ws)),
-        registry(c.map_versions_kept, c.max_maps, c.limits.max_circles),
+        registry(c.map_versions_kept, c.max_maps, c.limits.max_circles,
+                 std::uint64_t{c.max_map_memory_mib} << 20),
         plan_dedupe(c.dedupe_window, c.max_clients_tracked),
         upload_dedupe(c.dedupe_window, c.max_clients_tracked) {}
 
@@ -291,9 +292,10 @@ struct Server::Impl {
           ack.version = added.value().version;
           log->info(
               "upload {} map '{}': stored as version {} ({} circles, prepared{} in "
-              "{:.1f} ms)",
+              "{:.1f} ms, {:.1f} MiB; maps hold {:.1f} of {} MiB)",
               id.toString(), ack.map_id, ack.version, circles, store ? " and written" : "",
-              msSince(t0));
+              msSince(t0), static_cast<double>(added.value().bytes) / 1048576.0,
+              static_cast<double>(registry.heldBytes()) / 1048576.0, config.max_map_memory_mib);
           publishEntry(added.value());
         } else {
           ack.status = added.status();

@@ -36,7 +36,7 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/tests_client.cmake OPTIONAL)
 
 # Hardening (issue 11): hostile input and faults end to end. Domain ids 80-99.
 hppm_add_system_test(NAME test_system_hardening
-  SOURCES test_hardening.cpp
+  SOURCES test_hardening.cpp test_cli_faults.cpp
   LIBS hppm::client hppm::dds hppm::common)
 target_compile_definitions(test_system_hardening PRIVATE HPPM_CLI_PATH="$<TARGET_FILE:hppm_cli>")
 add_dependencies(test_system_hardening hppm_cli)

@@ -51,6 +51,8 @@ std::string_view statusName(StatusCode code) noexcept {
       return "busy";
     case StatusCode::ShuttingDown:
       return "shutting_down";
+    case StatusCode::MapMemoryFull:
+      return "map_memory_full";
     case StatusCode::Internal:
       return "internal";
   }

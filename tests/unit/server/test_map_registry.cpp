@@ -2,6 +2,7 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <thread>
@@ -192,6 +193,80 @@ TEST(MapRegistry, PreloadsTheSampleMapsAndSkipsBadFiles) {
   EXPECT_EQ(reg2.size(), 1u);
   EXPECT_TRUE(reg2.find("good"));
   std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace hppm::server
+
+namespace hppm::server {
+namespace {
+
+// A map of n circles spread over a grid (no overlaps), robot radius 0.
+common::Map spreadMap(const std::string& name, std::size_t n) {
+  common::Map m;
+  m.name = name;
+  const double side = std::ceil(std::sqrt(static_cast<double>(n)));
+  m.bounds = {{0, 0}, {side, side}};
+  for (std::size_t i = 0; i < n; ++i) {
+    m.circles.push_back({0.5 + static_cast<double>(i % static_cast<std::size_t>(side)),
+                         0.5 + static_cast<double>(i / static_cast<std::size_t>(side)), 0.2});
+  }
+  return m;
+}
+
+TEST(MapRegistryBudget, CountsTheBytesOfEveryHeldVersion) {
+  MapRegistry reg(2, 10, 100000, std::uint64_t{1} << 30);
+  auto a = reg.add(spreadMap("a", 2000));
+  ASSERT_TRUE(a) << a.status().toString();
+  // At least the circles themselves, their grown and normalised copies (3 x 24 bytes each).
+  EXPECT_GE(a.value().bytes, 2000u * 3 * sizeof(common::Circle));
+  EXPECT_EQ(reg.heldBytes(), a.value().bytes);
+  EXPECT_EQ(reg.find("a").value().bytes, a.value().bytes);
+  // A bigger map costs more.
+  auto b = reg.add(spreadMap("b", 8000));
+  ASSERT_TRUE(b);
+  EXPECT_GT(b.value().bytes, 2 * a.value().bytes);
+  EXPECT_EQ(reg.heldBytes(), a.value().bytes + b.value().bytes);
+  // Versions beyond versions_kept leave the account when evicted.
+  ASSERT_TRUE(reg.add(spreadMap("a", 2000)));
+  auto a3 = reg.add(spreadMap("a", 2000));
+  ASSERT_TRUE(a3);
+  EXPECT_EQ(reg.find("a", 1).status().code(), StatusCode::MapVersionMismatch);
+  const std::uint64_t a_two = reg.find("a", 2).value().bytes + a3.value().bytes;
+  EXPECT_EQ(reg.heldBytes(), a_two + b.value().bytes);
+}
+
+TEST(MapRegistryBudget, RefusesAnUploadOverTheBudgetPrecisely) {
+  // Measure one map's cost, then allow room for exactly two of them.
+  std::size_t one = 0;
+  {
+    MapRegistry probe(1, 10, 100000, std::uint64_t{1} << 30);
+    one = probe.add(spreadMap("probe", 3000)).value().bytes;
+  }
+  MapRegistry reg(1, 10, 100000, 2 * one + one / 2);
+  ASSERT_TRUE(reg.add(spreadMap("a", 3000)));
+  ASSERT_TRUE(reg.add(spreadMap("b", 3000)));
+  const std::uint64_t before = reg.heldBytes();
+  auto c = reg.add(spreadMap("c", 3000));
+  ASSERT_FALSE(c);
+  EXPECT_EQ(c.status().code(), StatusCode::MapMemoryFull);
+  EXPECT_NE(c.status().message().find("max_map_memory_mib"), std::string::npos)
+      << c.status().message();
+  EXPECT_NE(c.status().message().find("2 map ids held"), std::string::npos) << c.status().message();
+  // Nothing changed: the refused id is not held, the account is the same.
+  EXPECT_EQ(reg.find("c").status().code(), StatusCode::UnknownMap);
+  EXPECT_EQ(reg.size(), 2u);
+  EXPECT_EQ(reg.heldBytes(), before);
+  // A new version of a held id replaces the old one (versions_kept 1): it fits.
+  auto a2 = reg.add(spreadMap("a", 3000));
+  ASSERT_TRUE(a2) << a2.status().toString();
+  EXPECT_EQ(a2.value().version, 2u);
+  // A map over the whole budget on its own is too large, whatever is held.
+  auto huge = reg.add(spreadMap("huge", 20000));
+  ASSERT_FALSE(huge);
+  EXPECT_EQ(huge.status().code(), StatusCode::RequestTooLarge);
+  EXPECT_NE(huge.status().message().find("over the whole budget"), std::string::npos)
+      << huge.status().message();
 }
 
 }  // namespace

@@ -44,6 +44,10 @@ enum class StatusCode : std::uint16_t {
   // 3xx: the service cannot take the request now; retrying later may succeed.
   Busy = 300,          ///< request queue full
   ShuttingDown = 301,  ///< server is stopping
+  /// The maps held use the server's map memory budget (max_map_bytes): an upload that would
+  /// fit alone does not fit beside them; it may fit once versions are replaced or the server
+  /// restarts with fewer maps. (A map over the whole budget is RequestTooLarge.)
+  MapMemoryFull = 302,
 
   // 9xx: a bug or an environment failure.
   Internal = 900,
@@ -74,6 +78,7 @@ inline constexpr StatusCode kAllStatusCodes[] = {
     StatusCode::InvalidPath,
     StatusCode::Busy,
     StatusCode::ShuttingDown,
+    StatusCode::MapMemoryFull,
     StatusCode::Internal,
 };
 

@@ -62,8 +62,12 @@ struct ServerConfig {
   std::string map_store;
   std::uint64_t map_store_max_bytes = 1ull << 30;  ///< total bytes of the store's files, >= 1
   std::uint32_t max_maps = 256;                    ///< distinct map ids held, [1, 100000]
-  std::string log_level = "info";                  ///< trace|debug|info|warn|error|critical|off
-  std::uint32_t status_period_ms = 500;            ///< ServerStatus publish period, [50, 60000]
+  /// Budget for the memory of every held map version together (prepared data included;
+  /// MapRegistry), MiB, [1, 1048576]. An upload over it is refused (MapMemoryFull, or
+  /// RequestTooLarge when the map alone is over it).
+  std::uint32_t max_map_memory_mib = 1024;
+  std::string log_level = "info";          ///< trace|debug|info|warn|error|critical|off
+  std::uint32_t status_period_ms = 500;    ///< ServerStatus publish period, [50, 60000]
   std::uint32_t shutdown_grace_ms = 2000;  ///< on SIGTERM, time before in-flight work is cancelled
   std::uint32_t dedupe_window = 1024;      ///< remembered (client id, seq) pairs per client
   std::uint32_t max_clients_tracked = 1024;  ///< clients whose dedupe windows are kept (LRU)

@@ -29,14 +29,20 @@ struct MapVersion {
   /// files, the ROS 2 map topic): plans go through common::planOnGrid and every ok path is
   /// checked exactly on this grid before it is returned. Null for circle maps.
   std::shared_ptr<const common::GridMap> grid;
+  /// Heap bytes this version holds (the map, its PreparedMap with every index built at
+  /// preparation, the grid of a grid map), measured when it was prepared (AllocationMeter).
+  /// The robust strategy's roadmap cache, filled lazily by the first queries, is not included.
+  std::size_t bytes = 0;
 };
 
 /// Thread-safe, versioned map store.
 class MapRegistry {
  public:
   /// Keeps the newest `versions_kept` (>= 1) versions of at most `max_maps` ids; refuses maps
-  /// with more than `max_circles` circles.
-  MapRegistry(std::size_t versions_kept, std::size_t max_maps, std::uint32_t max_circles);
+  /// with more than `max_circles` circles, and a version whose bytes do not fit the budget of
+  /// `max_bytes` for all held versions together (0 = no budget).
+  MapRegistry(std::size_t versions_kept, std::size_t max_maps, std::uint32_t max_circles,
+              std::uint64_t max_bytes = 0);
 
   /// Validates, prepares and stores `map` under `map.name`. `version` 0 assigns the newest
   /// held + 1 (1 for a new id); an explicit version must be newer than every held one.
@@ -44,14 +50,18 @@ class MapRegistry {
   /// @return the stored version, or InvalidMap (validation, or a name that is not a valid
   /// map id: common::validateMapId), RequestTooLarge (name over 128 bytes, circles over the
   /// limit, or a new id beyond max_maps), MapVersionMismatch (version not
-  /// newer than the held ones).
+  /// newer than the held ones), RequestTooLarge when the version alone is over the byte
+  /// budget, MapMemoryFull when it is not but does not fit beside the versions held (counting
+  /// the version it would evict). Nothing held changes on a refusal.
   common::Result<MapVersion> add(common::Map map, std::uint32_t version = 0);
 
   /// Stores a map imported from an occupancy grid under `grid->prepared().map().name`: its
   /// prepared circles are planned on and the grid is kept (MapVersion::grid). Versions,
   /// limits and status codes as add(); the circle limit applies to the converted circles.
+  /// `bytes` is what building `grid` left allocated (AllocationMeter around
+  /// GridMap::build); 0 = estimate it from the grid's cells and circles.
   common::Result<MapVersion> addGrid(std::shared_ptr<const common::GridMap> grid,
-                                     std::uint32_t version = 0);
+                                     std::uint32_t version = 0, std::size_t bytes = 0);
 
   /// Looks a map up. `version` 0 = the newest held.
   /// @return UnknownMap when the id is not held, MapVersionMismatch when the id is held but
@@ -65,20 +75,26 @@ class MapRegistry {
   std::size_t size() const;
 
   std::uint32_t maxCircles() const noexcept { return max_circles_; }
+  /// Bytes of every held version together (MapVersion::bytes), and the budget (0 = none).
+  std::uint64_t heldBytes() const;
+  std::uint64_t maxBytes() const noexcept { return max_bytes_; }
 
  private:
   const std::size_t versions_kept_;
   const std::size_t max_maps_;
   const std::uint32_t max_circles_;
+  const std::uint64_t max_bytes_;
   struct Held {
     std::shared_ptr<const common::PreparedMap> map;
     std::shared_ptr<const common::GridMap> grid;
+    std::size_t bytes = 0;
   };
   common::Result<MapVersion> store(std::string id, Held held, std::uint32_t version);
 
   mutable std::mutex mutex_;
   // id -> version -> map (std::map keeps versions ordered: rbegin() is the newest).
   std::map<std::string, std::map<std::uint32_t, Held>> maps_;
+  std::uint64_t held_bytes_ = 0;  // sum of Held::bytes
 };
 
 /// Result of preloading one file.
