@@ -59,10 +59,16 @@ bool decode(const SerType& type, std::vector<unsigned char> payload, bool bswap,
   }
   dds_istream_t is;
   dds_istream_init(&is, actual, payload.data(), xcdr);
-  W sample;
-  std::memset(&sample, 0, sizeof sample);
+  // The sample with a guard band behind it: libddsc is not instrumented, so ASan cannot see
+  // its writes; a write past the sample (e.g. a bounded string longer than its array) is
+  // caught by the guard instead of corrupting memory silently.
+  constexpr std::size_t kGuard = 256;
+  std::vector<unsigned char> storage(sizeof(W) + kGuard, 0);
+  std::memset(storage.data() + sizeof(W), 0xA5, kGuard);
+  W& sample = *reinterpret_cast<W*>(storage.data());
   dds_stream_read_sample(&is, &sample, &type.st);
   dds_istream_fini(&is);
+  for (std::size_t i = 0; i < kGuard; ++i) FUZZ_CHECK(storage[sizeof(W) + i] == 0xA5);
   use(sample);
   dds_stream_free_sample(&sample, type.st.type.ops.ops);
   return true;
