@@ -9,6 +9,9 @@
 //
 // HPPM_FUZZ_WRITE_SEEDS=DIR: also writes one valid sample per type to DIR (the seed corpus in
 // tests/fuzz/corpus/fuzz_dds_cdr was made so).
+#include <sys/mman.h>
+#include <unistd.h>
+
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
@@ -47,13 +50,39 @@ struct SerType {
   }
 };
 
-// Decodes `payload` as a W; calls `use(sample)` when Cyclone accepts it. @return accepted.
+// The payload at the very end of readable memory, a PROT_NONE page right behind it: libddsc
+// is not instrumented, so a read past the payload would go unseen by ASan; here it faults.
+class GuardedBuffer {
+ public:
+  explicit GuardedBuffer(const std::vector<unsigned char>& bytes) {
+    const std::size_t page = static_cast<std::size_t>(::sysconf(_SC_PAGESIZE));
+    span_ = ((bytes.size() + page - 1) / page + 1) * page;
+    base_ = static_cast<unsigned char*>(
+        ::mmap(nullptr, span_, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0));
+    FUZZ_CHECK(base_ != MAP_FAILED);
+    FUZZ_CHECK(::mprotect(base_ + span_ - page, page, PROT_NONE) == 0);
+    data_ = base_ + span_ - page - bytes.size();
+    std::memcpy(data_, bytes.data(), bytes.size());
+  }
+  ~GuardedBuffer() { ::munmap(base_, span_); }
+  GuardedBuffer(const GuardedBuffer&) = delete;
+  GuardedBuffer& operator=(const GuardedBuffer&) = delete;
+  unsigned char* data() const { return data_; }
+
+ private:
+  unsigned char* base_ = nullptr;
+  unsigned char* data_ = nullptr;
+  std::size_t span_ = 0;
+};
+
+// Decodes `bytes` as a W; calls `use(sample)` when Cyclone accepts it. @return accepted.
 template <typename W, typename F>
-bool decode(const SerType& type, std::vector<unsigned char> payload, bool bswap, std::uint32_t xcdr,
-            F&& use) {
+bool decode(const SerType& type, const std::vector<unsigned char>& bytes, bool bswap,
+            std::uint32_t xcdr, F&& use) {
   std::uint32_t actual = 0;
-  if (payload.empty() || payload.size() > (1u << 24)) return false;
-  if (!dds_stream_normalize(payload.data(), static_cast<std::uint32_t>(payload.size()), bswap, xcdr,
+  if (bytes.empty() || bytes.size() > (1u << 24)) return false;
+  const GuardedBuffer payload(bytes);
+  if (!dds_stream_normalize(payload.data(), static_cast<std::uint32_t>(bytes.size()), bswap, xcdr,
                             &type.st, false, &actual)) {
     return false;
   }
@@ -90,8 +119,8 @@ void fuzzOne(const dds_topic_descriptor_t& desc, const std::uint8_t* data, std::
              bool bswap, std::uint32_t xcdr) {
   static const SerType type(desc);
   const Limits limits;
-  std::vector<unsigned char> payload(data, data + size);
-  decode<W>(type, std::move(payload), bswap, xcdr, [&](const W& sample) {
+  const std::vector<unsigned char> payload(data, data + size);
+  decode<W>(type, payload, bswap, xcdr, [&](const W& sample) {
     M msg;
     if (!fromWire(sample, limits, msg)) return;
     WireHolder<W> holder;
@@ -180,7 +209,11 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   if (size == 0) return 0;
   const bool bswap = (data[0] & 8) != 0;
-  const std::uint32_t xcdr = (data[0] & 16) != 0 ? CDR_ENC_VERSION_2 : CDR_ENC_VERSION_1;
+  // XCDR2 only with HPPM_FUZZ_CDR_XCDR2=1: Debian's libddsc 0.10.2 reads past the end of
+  // some XCDR2 PlanRequest payloads that dds_stream_normalize accepted (tests/fuzz/findings/);
+  // a third-party bug the default runs must not keep rediscovering. hppm writes XCDR1.
+  static const bool xcdr2 = std::getenv("HPPM_FUZZ_CDR_XCDR2") != nullptr;
+  const std::uint32_t xcdr = xcdr2 && (data[0] & 16) != 0 ? CDR_ENC_VERSION_2 : CDR_ENC_VERSION_1;
   const std::uint8_t* p = data + 1;
   const std::size_t n = size - 1;
   switch (data[0] & 7) {
