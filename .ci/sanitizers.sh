@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Sanitizer lanes (issue 11), run by .ci/run after the README test command. Each lane has its
+# Sanitizer lanes (issue 11), by hand (not yet called by .ci/run). Each lane has its
 # own build dir and prints its wall time; any finding fails the lane (UBSan is fatal, see the
 # top CMakeLists).
 #   asan  ASan+UBSan (gcc, RelWithDebInfo): builds everything but the benchmarks and runs
