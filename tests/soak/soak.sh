@@ -18,10 +18,12 @@ domain=${HPPM_SOAK_DOMAIN:-99}
 restart_min=${HPPM_SOAK_RESTART_MIN:-5}
 max_growth=${HPPM_SOAK_MAX_GROWTH_MIB:-64}
 b=${BUILD_DIR:-build}
-hppm=$b/client/cli/hppm
-hppmd=$b/server/hppmd
 export CYCLONEDDS_URI=file://$PWD/config/cyclonedds-loopback.xml
 work=$(mktemp -d "${TMPDIR:-/tmp}/hppm-soak.XXXXXX")
+# Private copies: a rebuild of the build dir during the soak must not swap the programs.
+cp "$b/client/cli/hppm" "$b/server/hppmd" "$work/"
+hppm=$work/hppm
+hppmd=$work/hppmd
 maps=tests/data/maps
 echo "soak: $minutes min, domain $domain, restart every $restart_min min, work dir $work"
 
@@ -84,8 +86,9 @@ while ((SECONDS - t0 < minutes * 60)); do
   case $((i % 4)) in
     0) cli 60 maps upload "$work/soak-$k.map.json" --timeout 10 ;;
     1|2) cli 120 plan --map "soak-$k" --queries "$work/soak-$k.queries.json" --json --timeout 10 ;;
-    3) # a batch cancelled after a moment (SIGINT), as Ctrl-C would
-       timeout -s INT 0.$((RANDOM % 9 + 1)) "$hppm" --domain "$domain" plan --map "soak-$k" \
+    3) # a batch cancelled after a moment (SIGINT), as Ctrl-C would: exit 130, or the
+       # batch's own code when it finished first
+       timeout --preserve-status -s INT 0.$((RANDOM % 9 + 1)) "$hppm" --domain "$domain" plan --map "soak-$k" \
          --queries "$work/soak-$k.queries.json" --json >/dev/null 2>>"$work/cli.err" && rc=0 || rc=$?
        codes[$rc]=$(( ${codes[$rc]:-0} + 1 )); ops=$((ops + 1)) ;;
   esac
