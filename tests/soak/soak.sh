@@ -79,6 +79,13 @@ t0=$SECONDS
 next_sample=60
 next_restart=$((restart_min * 60))
 gen_first_rss=""
+# The growth bound applies to every server generation, the last one too (a run without a
+# restart, or one ending mid-generation, is checked at its end).
+check_growth() {
+  if [[ -n "$gen_first_rss" ]] && awk -v a="$1" -v f="$gen_first_rss" -v m="$max_growth" 'BEGIN{exit !(a - f > m)}'; then
+    echo "soak: generation $gen grew from $gen_first_rss to $1 MiB"; failed=1
+  fi
+}
 declare -a samples=()
 i=0
 while ((SECONDS - t0 < minutes * 60)); do
@@ -105,9 +112,7 @@ while ((SECONDS - t0 < minutes * 60)); do
   fi
   if ((el >= next_restart)); then
     r=$(rss_mib)
-    if [[ -n "$gen_first_rss" ]] && awk -v a="$r" -v f="$gen_first_rss" -v m="$max_growth" 'BEGIN{exit !(a - f > m)}'; then
-      echo "soak: generation $gen grew from $gen_first_rss to $r MiB"; failed=1
-    fi
+    check_growth "$r"
     echo "soak: restarting hppmd (generation $gen, rss $r MiB at the end)"
     stop_server
     start_server
@@ -117,6 +122,7 @@ while ((SECONDS - t0 < minutes * 60)); do
 done
 r=$(rss_mib)
 echo "soak: end: hppmd rss $r MiB (generation $gen)"
+check_growth "$r"
 stop_server
 echo "soak: RSS samples (minute MiB generation):"
 printf '  %s\n' "${samples[@]}"
