@@ -66,6 +66,7 @@ ServerInfo toInfo(const dds::ServerStatusMsg& m) {
   s.shutting_down = m.shutting_down;
   s.in_flight = m.in_flight;
   for (const auto& h : m.maps) s.maps.push_back({h.map_id, h.version, h.digest});
+  s.maps_listed_all = m.maps_listed_all;
   return s;
 }
 

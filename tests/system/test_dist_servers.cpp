@@ -1,4 +1,5 @@
-// Several hppmd on one domain, and the client's own defences (issue 10). Domain ids 63-67.
+// Several hppmd on one domain, and the client's own defences (issue 10). Domain ids 63-67,
+// 69 (throughput, by hand), 71-73.
 //
 //  - ThreeServersEightClients: each request computed by exactly one server, paths identical
 //    to the in-process core (`hppm plan --local`), work spread over the servers.
@@ -10,6 +11,7 @@
 // Sizes: HPPM_DIST_REQUESTS requests per client (default 100).
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <sys/wait.h>
 
 #include <algorithm>
 #include <atomic>
@@ -19,6 +21,7 @@
 #include <future>
 #include <map>
 #include <mutex>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <thread>
 #include <vector>
@@ -579,4 +582,72 @@ TEST(MultiServer, DISABLED_Throughput) {
         n, n == 1 ? 2 : 1, rates[rates.size() / 2], rates.front(), rounds, per_client);
     for (auto& s : servers) EXPECT_EQ(s->stop(), 0);
   }
+}
+
+namespace {
+
+struct CliRun {
+  int code = -1;
+  std::string out;  // stdout only (stderr goes to the test log)
+};
+
+CliRun runCli(const std::string& args) {
+  CliRun r;
+  const std::string cmd = std::string("timeout 60 ") + HPPM_CLI_PATH + " " + args;
+  FILE* p = ::popen(cmd.c_str(), "r");
+  if (p == nullptr) return r;
+  char buf[4096];
+  std::size_t n = 0;
+  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
+  const int st = ::pclose(p);
+  r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  return r;
+}
+
+}  // namespace
+
+// `hppm status` shows every server on the domain (id, version, load, maps), text and JSON.
+TEST(MultiServer, StatusShowsEveryServer) {
+  const std::uint32_t domain = 71;
+  std::vector<std::unique_ptr<hppm::test::ServerProcess>> servers;
+  for (int i = 1; i <= 3; ++i) {
+    servers.push_back(std::make_unique<hppm::test::ServerProcess>(
+        serverOptions(domain, "st" + std::to_string(i), {"--workers", std::to_string(i)})));
+    ASSERT_TRUE(servers.back()->start()) << servers.back()->error();
+  }
+  // Every server holds the map the test then looks for (the sample maps are preloaded).
+  Client watcher = makeClient(domain);
+  ASSERT_TRUE(seesServersHolding(watcher, 3, "paper-200-s1"));
+  const std::string d = "--domain " + std::to_string(domain) + " ";
+  const CliRun text = runCli(d + "status --timeout 20");
+  EXPECT_EQ(text.code, 0) << text.out;
+  std::printf("%s", text.out.c_str());
+  EXPECT_NE(text.out.find("3 servers on domain 71 (3 ready)"), std::string::npos) << text.out;
+  for (int i = 1; i <= 3; ++i) {
+    const std::string id = "st" + std::to_string(i);
+    EXPECT_NE(text.out.find("server " + id + " (hppmd "), std::string::npos) << text.out;
+    EXPECT_NE(text.out.find(std::to_string(i) + " workers"), std::string::npos) << text.out;
+  }
+  EXPECT_EQ(countLines(text.out, "paper-200-s1 v1"), 3u) << text.out;
+
+  const CliRun json = runCli(d + "status --json --timeout 20");
+  EXPECT_EQ(json.code, 0) << json.out;
+  const auto j = nlohmann::json::parse(json.out, nullptr, false);
+  ASSERT_FALSE(j.is_discarded()) << json.out;
+  ASSERT_TRUE(j.contains("servers")) << json.out;
+  EXPECT_EQ(j["server_id"], "st1") << "the first ready server's fields stay at the top";
+  ASSERT_EQ(j["servers"].size(), 3u) << json.out;
+  for (std::size_t i = 0; i < 3; ++i) {
+    const auto& s = j["servers"][i];
+    EXPECT_EQ(s["server_id"], "st" + std::to_string(i + 1));
+    EXPECT_EQ(s["workers"], i + 1);
+    EXPECT_EQ(s["ready"], true);
+    EXPECT_EQ(s["alive"], true);
+    EXPECT_TRUE(s.contains("load") && s.contains("in_flight") && s.contains("version"));
+    bool holds = false;
+    for (const auto& m : s["maps"])
+      holds = holds || (m["id"] == "paper-200-s1" && m["version"] == 1);
+    EXPECT_TRUE(holds) << s.dump();
+  }
+  for (auto& s : servers) EXPECT_EQ(s->stop(), 0) << s->log();
 }

@@ -144,6 +144,7 @@ struct ServerInfo {
     std::uint64_t digest = 0;
   };
   std::vector<Held> maps;
+  bool maps_listed_all = true;  ///< false: it holds more maps than its status lists
   bool alive = true;   ///< servers(): false once lost (kept until it comes back or restarts)
   bool ready = false;  ///< servers(): takes requests now (alive, not stopping, matched)
 };
