@@ -94,7 +94,9 @@ struct Client::Impl {
     std::function<void(PlanResult)> done;
     // An ok reply whose map entry has not arrived yet (checked when it does).
     std::optional<dds::PlanReplyMsg> parked;
-    std::string lost_note;  // why it was resent, for a later timeout message
+    std::string lost_note;                 // why it was resent, for a later timeout message
+    std::set<std::string> busy_at;         // servers that answered busy (queue full): not again
+    std::optional<PlanResult> busy_reply;  // the last busy answer, returned if no one else can
   };
 
   struct Server {
@@ -132,6 +134,7 @@ struct Client::Impl {
   std::atomic<bool> stopping{false};
   std::atomic<std::uint64_t> dropped{0};
   std::atomic<std::uint64_t> resent{0};
+  std::atomic<std::uint64_t> busy_resent{0};
   std::thread receiver;
 
   mutable std::mutex mutex;
@@ -147,6 +150,7 @@ struct Client::Impl {
   std::map<std::string, std::map<std::uint32_t, Entry>> registry;
   std::map<std::string, std::uint32_t> uploaded;  // acked uploads of this client
   std::uint64_t rr = 0;                           // choices made so far (Server::last_pick)
+  std::vector<dds::PlanRequestMsg> outbox;        // reassigned after a busy reply, to be sent
 
   Impl(ClientOptions o, dds::Participant p, dds::Writer<dds::PlanRequestMsg> rw,
        dds::Reader<dds::PlanReplyMsg> rr_, dds::Reader<dds::ServerStatusMsg> sr,
@@ -347,18 +351,23 @@ struct Client::Impl {
   // Chooses the server for a request: the least loaded usable server that lists the map at
   // the wanted version; when none does, the least loaded usable one (it answers why).
   // Load = (its queue + running jobs + our unanswered requests there) / workers.
-  const std::string* chooseLocked(const std::string& map_id, std::uint32_t version) {
+  // `busy_at` (servers that answered busy): never chosen, and then only a server listing
+  // the map version is (null when there is none).
+  const std::string* chooseLocked(const std::string& map_id, std::uint32_t version,
+                                  const std::set<std::string>& busy_at = {}) {
     const std::uint32_t want = version != 0 ? version : newestListedLocked(map_id);
     const std::string* best = nullptr;
     double best_load = 0.0;
     bool best_holds = false;
     std::uint64_t best_pick = 0;
     for (const auto& sid : usable) {
+      if (busy_at.count(sid)) continue;
       const Server& s = servers.at(sid);
       bool holds = false;
       for (const auto& h : s.status.maps) {
         holds = holds || (h.map_id == map_id && (want == 0 || h.version == want));
       }
+      if (!busy_at.empty() && !holds) continue;
       const double load =
           (static_cast<double>(s.status.queue_depth) + s.status.in_flight + s.outstanding) /
           std::max<std::uint32_t>(1, s.status.workers);
@@ -381,13 +390,26 @@ struct Client::Impl {
     std::vector<dds::PlanRequestMsg> to_send;
     {
       std::lock_guard lock(mutex);
-      if (usable.empty()) return;
-      for (auto& [seq, p] : pending) {
-        if (p.sent) continue;
-        const std::string* sid = chooseLocked(p.request.map_id, p.request.map_version);
-        if (sid == nullptr) break;
-        assignLocked(p, *sid);
-        to_send.push_back(p.request);
+      to_send.swap(outbox);
+      for (auto it = pending.begin(); it != pending.end() && !usable.empty();) {
+        Pending& p = it->second;
+        if (p.sent) {
+          ++it;
+          continue;
+        }
+        const std::string* sid = chooseLocked(p.request.map_id, p.request.map_version, p.busy_at);
+        if (sid != nullptr) {
+          assignLocked(p, *sid);
+          to_send.push_back(p.request);
+        } else if (p.busy_reply) {
+          // Resent after a busy reply, that server lost, and every other one was busy (it
+          // would drop the same request id as a duplicate): the busy answer stands.
+          PlanResult r = std::move(*p.busy_reply);
+          done.emplace_back(std::move(p), std::move(r));
+          it = pending.erase(it);
+          continue;
+        }
+        ++it;
       }
     }
     for (auto& r : to_send) send(r, done);
@@ -474,6 +496,32 @@ struct Client::Impl {
         ++resent;
         return;
       }
+    }
+    if (r.msg.result.status == StatusCode::Busy && options.failover) {
+      // Queue full there: another usable server listing the map version takes it (its own
+      // de-duplication has not seen this id), before the deadline; when none can, the
+      // busy answer is returned, naming every server that was busy.
+      answeredLocked(p);
+      p.busy_at.insert(p.server);
+      const std::string* other = chooseLocked(p.request.map_id, p.request.map_version, p.busy_at);
+      if (other != nullptr) {
+        p.lost_note = "busy at '" + p.server + "', resent";
+        p.busy_reply = std::move(r.msg.result);
+        assignLocked(p, *other);
+        outbox.push_back(p.request);
+        ++resent;
+        ++busy_resent;
+        wake.trigger();
+        return;
+      }
+      if (p.busy_at.size() > 1) {
+        std::string names;
+        for (const auto& b : p.busy_at) names += (names.empty() ? "'" : ", '") + b + "'";
+        r.msg.result.message += " (busy at every server holding the map: " + names + ")";
+      }
+      done.emplace_back(std::move(p), std::move(r.msg.result));
+      pending.erase(it);
+      return;
     }
     if (r.msg.result.status == StatusCode::Ok && options.verify_paths) {
       const std::uint64_t seq = r.msg.seq;
@@ -787,6 +835,10 @@ std::uint64_t Client::droppedReplies() const {
 
 std::uint64_t Client::resentRequests() const {
   return impl_->resent.load();
+}
+
+std::uint64_t Client::busyResentRequests() const {
+  return impl_->busy_resent.load();
 }
 
 Result<std::uint32_t> Client::uploadMap(const common::Map& map) {

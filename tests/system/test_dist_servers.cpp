@@ -651,3 +651,65 @@ TEST(MultiServer, StatusShowsEveryServer) {
   }
   for (auto& s : servers) EXPECT_EQ(s->stop(), 0) << s->log();
 }
+
+// A busy reply (queue full) is failed over to another server holding the map version: a
+// server with room for one queued request next to one with room for many, a burst of
+// requests spread over both. With failover off the burst gets busy replies (the set-up
+// overloads the small server); with it every request is answered ok, identical to local.
+TEST(MultiServer, BusyIsFailedOverToAnotherServer) {
+  const std::uint32_t domain = 72;
+  const auto map = loadMap("paper-200-s1");
+  const auto queries = loadQueries("paper-200-s1");
+  const auto local = planLocally(map, queries);
+  hppm::test::ServerProcess small(serverOptions(domain, "small", {"--queue-capacity", "1"}));
+  hppm::test::ServerProcess big(serverOptions(domain, "big"));
+  ASSERT_TRUE(small.start()) << small.error();
+  ASSERT_TRUE(big.start()) << big.error();
+  const std::size_t n = envOr("HPPM_DIST_BUSY_REQUESTS", 60);
+  for (bool failover : {false, true}) {
+    hppm::client::ClientOptions o;
+    o.failover = failover;
+    Client c = makeClient(domain, o);
+    ASSERT_TRUE(seesServersHolding(c, 2, map.name));
+    ASSERT_TRUE(eventually(
+        [&] {
+          std::size_t ready = 0;
+          for (const auto& s : c.servers()) ready += s.ready ? 1 : 0;
+          return ready == 2;
+        },
+        20s));
+    std::vector<std::pair<std::size_t, std::future<PlanResult>>> fs;
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::size_t qi = i % queries.size();
+      const auto& q = queries[qi];
+      fs.emplace_back(qi, c.planAsync({map.name, 0, q.start, q.goal, fixedOptions()}, 60s));
+    }
+    std::size_t busy = 0;
+    std::size_t wrong = 0;
+    for (auto& [qi, f] : fs) {
+      const PlanResult r = f.get();
+      if (r.status == StatusCode::Busy) {
+        ++busy;
+        EXPECT_NE(r.message.find("queue full"), std::string::npos) << r.message;
+      } else if (r.status != local[qi].status || r.path != local[qi].path) {
+        ++wrong;
+        ADD_FAILURE() << "query " << qi << ": " << hppm::common::statusName(r.status) << " "
+                      << r.message;
+      }
+    }
+    std::printf(
+        "MultiServer: %zu requests over 'small' (queue 1) and 'big', failover %s: %zu busy "
+        "returned, %llu resent after busy\n",
+        n, failover ? "on" : "off", busy, static_cast<unsigned long long>(c.busyResentRequests()));
+    EXPECT_EQ(wrong, 0u);
+    if (failover) {
+      EXPECT_EQ(busy, 0u) << "busy replies returned although 'big' held the map with room";
+      EXPECT_GT(c.busyResentRequests(), 0u) << "'small' was never busy: the test proves nothing";
+    } else {
+      EXPECT_GT(busy, 0u) << "'small' was never busy: the set-up does not overload it";
+      EXPECT_EQ(c.busyResentRequests(), 0u);
+    }
+  }
+  EXPECT_EQ(small.stop(), 0) << small.log();
+  EXPECT_EQ(big.stop(), 0) << big.log();
+}

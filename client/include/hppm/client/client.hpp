@@ -25,7 +25,10 @@
 /// liveliness, about 1 s; clean stop or restart: at once) its unanswered requests are resent
 /// (same client id and sequence number) to another server before their deadline
 /// (ClientOptions::failover); a reply is accepted only from the server the request was last
-/// sent to. One server restarting never makes the client take another for it.
+/// sent to. One server restarting never makes the client take another for it. A busy reply
+/// (that server's queue full) is failed over the same way, to another server listing the
+/// map version that has not answered busy for that request; the busy answer is returned
+/// only when there is none.
 ///
 /// Defence without DDS Security (ClientOptions::verify_paths): a reply is accepted only for
 /// a request this client sent, from the participant of the server it was sent to, for the
@@ -175,8 +178,10 @@ class Client {
   /// Replies dropped: not for a request of this client in flight, from another participant
   /// than the server the request went to, or for another map (forged or stray).
   std::uint64_t droppedReplies() const;
-  /// Requests resent to another server after theirs was lost (failover).
+  /// Requests resent to another server after theirs was lost, stopped or busy (failover).
   std::uint64_t resentRequests() const;
+  /// Of those, the ones resent because their server answered busy (its queue was full).
+  std::uint64_t busyResentRequests() const;
 
   /// Uploads (or replaces) a map; map.name is its id. Blocks until every server that was
   /// ready when it was sent has acknowledged it (a server lost meanwhile is not waited for).
