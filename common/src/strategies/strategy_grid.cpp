@@ -4,6 +4,7 @@
 #include <array>
 #include <bit>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <mutex>
 #include <queue>
@@ -529,7 +530,9 @@ std::optional<Polyline> roadmapPath(const FreeSpaceGrid& grid, const CircleIndex
                : std::numeric_limits<double>::infinity();
   };
   auto isClosed = [&](std::size_t c) { return sc.stamp[c] == closed_mark; };
-  // Ties on f are broken toward the larger g (deeper nodes first), then by cell index.
+  // Ties on f are broken toward the larger g (deeper nodes first), then by cell index: a strict
+  // total order on distinct entries, so the pop sequence (and the path) does not depend on the
+  // heap's layout.
   struct Entry {
     double f, g;
     std::uint32_t c;
@@ -539,19 +542,33 @@ std::optional<Polyline> roadmapPath(const FreeSpaceGrid& grid, const CircleIndex
       return c > o.c;
     }
   };
-  std::priority_queue<Entry, std::vector<Entry>, std::greater<>> open;
+  // The open list's storage is the thread's too (cleared, capacity kept).
+  thread_local std::vector<Entry> reused_open;
+  std::vector<Entry> own_open;
+  std::vector<Entry>& open = n <= kScratchMaxCells ? reused_open : own_open;
+  open.clear();
+  const std::greater<> later;
+  auto push = [&](const Entry& e) {
+    open.push_back(e);
+    std::push_heap(open.begin(), open.end(), later);
+  };
   sc.stamp[s] = open_mark;
   sc.g[s] = 0.0;
   sc.parent[s] = -1;
-  open.push({heuristic(static_cast<int>(s % nx), static_cast<int>(s / nx)), 0.0,
-             static_cast<std::uint32_t>(s)});
+  push({heuristic(static_cast<int>(s % nx), static_cast<int>(s / nx)), 0.0,
+        static_cast<std::uint32_t>(s)});
   double step_cost[16];
-  for (int k = 0; k < 16; ++k) step_cost[k] = std::hypot(kMoves[k][0] * cw, kMoves[k][1] * ch);
+  std::int64_t offset[16];
+  for (int k = 0; k < 16; ++k) {
+    step_cost[k] = std::hypot(kMoves[k][0] * cw, kMoves[k][1] * ch);
+    offset[k] = kMoves[k][0] + static_cast<std::int64_t>(kMoves[k][1]) * nx;
+  }
   std::size_t pops = 0;
   bool found = false;
   while (!open.empty()) {
-    const std::uint32_t c = open.top().c;
-    open.pop();
+    const std::uint32_t c = open.front().c;
+    std::pop_heap(open.begin(), open.end(), later);
+    open.pop_back();
     if (isClosed(c)) continue;
     sc.stamp[c] = closed_mark;
     if (static_cast<std::int64_t>(c) == t) {
@@ -563,22 +580,38 @@ std::optional<Polyline> roadmapPath(const FreeSpaceGrid& grid, const CircleIndex
       if (stop_code != StatusCode::Ok) return std::nullopt;
     }
     const int i = static_cast<int>(c % nx), j = static_cast<int>(c / nx);
-    // With the lattice decided in advance only its free moves are looked at.
-    const unsigned moves = edges != nullptr ? edges->moves(c) : 0xFFFFu;
+    const double gc = sc.g[c];
+    if (edges != nullptr) {
+      // The lattice decided in advance: its mask holds exactly the free moves to free nodes
+      // inside the grid, so neither bounds nor geometry are looked at (moves in order k).
+      for (unsigned mv = edges->moves(c); mv != 0; mv &= mv - 1) {
+        const int k = std::countr_zero(mv);
+        const std::size_t m = static_cast<std::size_t>(static_cast<std::int64_t>(c) + offset[k]);
+        const std::uint32_t st = sc.stamp[m];
+        if (st == closed_mark) continue;
+        const double ng = gc + step_cost[k];
+        if (st == open_mark && !(ng < sc.g[m])) continue;
+        sc.stamp[m] = open_mark;
+        sc.g[m] = ng;
+        sc.parent[m] = static_cast<std::int32_t>(c);
+        push({ng + tuning::kLatticeHeuristicWeight * heuristic(i + kMoves[k][0], j + kMoves[k][1]),
+              ng, static_cast<std::uint32_t>(m)});
+      }
+      continue;
+    }
     for (int k = 0; k < 16; ++k) {
-      if (((moves >> k) & 1u) == 0) continue;
       const int a = i + kMoves[k][0], b = j + kMoves[k][1];
       if (a < 0 || b < 0 || a >= nx || b >= ny) continue;
       const std::size_t m = grid.index(a, b);
       if (isClosed(m)) continue;
-      const double ng = sc.g[c] + step_cost[k];
+      const double ng = gc + step_cost[k];
       if (!(ng < gcost(m))) continue;
       if (!lat.edgeFree(i, j, k)) continue;
       sc.stamp[m] = open_mark;
       sc.g[m] = ng;
       sc.parent[m] = static_cast<std::int32_t>(c);
-      open.push({ng + tuning::kLatticeHeuristicWeight * heuristic(a, b), ng,
-                 static_cast<std::uint32_t>(m)});
+      push({ng + tuning::kLatticeHeuristicWeight * heuristic(a, b), ng,
+            static_cast<std::uint32_t>(m)});
     }
   }
   if (!found) return std::nullopt;
@@ -596,6 +629,31 @@ std::optional<Polyline> roadmapPath(const FreeSpaceGrid& grid, const CircleIndex
   }
   if (!(goal == path.back())) path.push_back(goal);
   return path;
+}
+
+bool sameWinding(const Polyline& p, const Polyline& q, const std::vector<Circle>& circles) {
+  Polyline loop(p.begin(), p.end());
+  loop.insert(loop.end(), q.rbegin(), q.rend());
+  double x0 = loop.front().x, x1 = x0, y0 = loop.front().y, y1 = y0;
+  for (const Vec2& v : loop) {
+    x0 = std::min(x0, v.x);
+    x1 = std::max(x1, v.x);
+    y0 = std::min(y0, v.y);
+    y1 = std::max(y1, v.y);
+  }
+  for (const Circle& c : circles) {
+    const Vec2 o{c.x, c.y};
+    if (o.x < x0 || o.x > x1 || o.y < y0 || o.y > y1) continue;
+    int winding = 0;
+    for (std::size_t k = 0; k + 1 < loop.size(); ++k) {
+      const Vec2 u = loop[k], v = loop[k + 1];
+      const double side = (v.x - u.x) * (o.y - u.y) - (o.x - u.x) * (v.y - u.y);
+      if (u.y <= o.y && v.y > o.y && side > 0.0) ++winding;
+      if (v.y <= o.y && u.y > o.y && side < 0.0) --winding;
+    }
+    if (winding != 0) return false;
+  }
+  return true;
 }
 
 }  // namespace hppm::common::detail

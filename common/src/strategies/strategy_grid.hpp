@@ -190,4 +190,11 @@ std::optional<Polyline> roadmapPath(const FreeSpaceGrid& grid, const CircleIndex
                                     Vec2 goal, const StopCondition& stop, StatusCode& stop_code,
                                     const LatticeEdges* edges = nullptr);
 
+/// Whether the closed loop p (A -> B) followed by q reversed (B -> A) has winding number 0
+/// around every circle centre, i.e. p and q pass every circle on the same side. For the
+/// shortcut roadmap corridors the robust strategy compares this is their homotopy class
+/// (winding numbers see the class up to commutators, which two such corridors do not form).
+/// p and q must share their end points. Centres outside the loop's bounding box are skipped.
+bool sameWinding(const Polyline& p, const Polyline& q, const std::vector<Circle>& circles);
+
 }  // namespace hppm::common::detail

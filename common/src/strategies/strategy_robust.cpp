@@ -7,10 +7,12 @@
 //    provably lie in different free components -> NoPath naming the circles of the
 //    separating chain, at the cost of one label comparison. Then the exact lattice A* (roadmap;
 //    its lattice decided once per map, LatticeEdges) at the base resolution and half it, and at
-//    twice it when those two disagree; each roadmap is shortcut (greedy visibility, exact
-//    checks; tuning::kCorridorShortenPasses relaxation passes) into a corridor and the
-//    shortest corridor picks the homotopy class. When no lattice connects the points: flood fill
-//    again, refine the resolution, up to kMaxRoadmapCells; still undecided -> Failed, saying so.
+//    twice it when those two disagree (different homotopy classes, sameWinding, with lengths
+//    more than kFineLevelAgreement apart, or one found none); each roadmap is shortcut (greedy
+//    visibility, exact checks; tuning::kCorridorShortenPasses relaxation passes) into a corridor
+//    and the shortest corridor picks the homotopy class. When no lattice connects the points: flood
+//    fill again, refine the resolution, up to kMaxRoadmapCells; still undecided -> Failed, saying
+//    so.
 // 3. Auxiliary points are roadmap vertices about one leg length apart (leg length from the
 //    obstacle density). Every leg is traced by HPPM on its local confined map, all legs in
 //    parallel; a failed leg is split at its middle roadmap vertex and retried; as a last
@@ -85,10 +87,13 @@ class RoadmapSearch {
     if (base / 2 >= tuning::kMinAlternativeCells) attempts.push_back({base / 2, {}, {}, {}});
     attempts.push_back({base, {}, {}, {}});
     searchInParallel(attempts, executor);
-    // The finer neighbour only when the coarse ones disagree (their shortened corridors differ
-    // by more than kFineLevelAgreement, or one found no path): then a gap that only the finer
-    // lattice resolves may decide the homotopy class. When they agree it rarely does, and it
-    // costs more than both coarse searches together.
+    // The finer neighbour only when the coarse ones disagree (their shortened corridors lie in
+    // different homotopy classes and differ by more than kFineLevelAgreement, or one found no
+    // path): then a gap that only the finer lattice resolves may decide the homotopy class.
+    // When they agree it rarely does, and it costs more than both coarse searches together.
+    // Corridors of one class differ in length too (shortcuts only, kCorridorShortenPasses):
+    // the class test keeps that unevenness from triggering the fine search (issue 9: it ran
+    // on 21 of paper-200's 25 bench queries, 14 with the class test).
     if (base * 2 <= tuning::kMaxAlternativeCells) {
       bool need = attempts.size() < 2;
       double lo = std::numeric_limits<double>::infinity(), hi = 0.0;
@@ -100,6 +105,12 @@ class RoadmapSearch {
         const double len = polylineLength(at.corridor);
         lo = std::min(lo, len);
         hi = std::max(hi, len);
+      }
+      if (!need && hi > lo * (1.0 + tuning::kFineLevelAgreement) &&
+          sameWinding(attempts[0].corridor, attempts[1].corridor, map_.space.circles)) {
+        // Same homotopy class (the loop corridor 1 + reversed corridor 2 winds around no
+        // circle): the length difference is the shortcuts' unevenness, not a different gap.
+        hi = lo;
       }
       if (need || hi > lo * (1.0 + tuning::kFineLevelAgreement)) {
         std::vector<Roadmap> fine{{base * 2, {}, {}, {}}};

@@ -266,6 +266,31 @@ TEST(FreeSpaceGrid, ComponentLabelsProveWhatTheFloodFillProves) {
   EXPECT_GT(cache.heapBytes(), c1->heapBytes());
 }
 
+// sameWinding (the robust strategy's test whether two roadmap corridors lie in one homotopy
+// class, strategy_robust.cpp): corridors passing a circle on opposite sides differ, corridors
+// passing every circle on the same side (however different their vertices) agree, and a
+// detour around one circle makes them differ even when another is passed alike.
+TEST(FreeSpaceGrid, SameWindingSeparatesHomotopyClasses) {
+  const std::vector<Circle> circles{{0.5, 0.5, 0.1}, {0.5, 0.9, 0.05}};
+  const Vec2 a{0.0, 0.5}, b{1.0, 0.5};
+  const Polyline over{a, {0.5, 0.7}, b};
+  const Polyline over_wide{a, {0.3, 0.75}, {0.7, 0.75}, b};
+  const Polyline under{a, {0.5, 0.3}, b};
+  const Polyline over_both{a, {0.45, 0.98}, {0.55, 0.98}, b};
+  EXPECT_TRUE(detail::sameWinding(over, over, circles));
+  EXPECT_TRUE(detail::sameWinding(over, over_wide, circles));
+  EXPECT_TRUE(detail::sameWinding(over_wide, over, circles));
+  EXPECT_FALSE(detail::sameWinding(over, under, circles));
+  EXPECT_FALSE(detail::sameWinding(under, over_wide, circles));
+  // Above the small circle too: the loop with `over` encloses the small circle only.
+  EXPECT_FALSE(detail::sameWinding(over, over_both, circles));
+  EXPECT_FALSE(detail::sameWinding(under, over_both, circles));
+  // Only the big circle: over_both and over are alike around it.
+  EXPECT_TRUE(detail::sameWinding(over, over_both, {circles[0]}));
+  // A circle outside both corridors' box does not matter.
+  EXPECT_TRUE(detail::sameWinding(over, over_wide, {{5.0, 5.0, 1.0}}));
+}
+
 // The lattice decided once per map (LatticeEdges) is the lattice roadmapPath decides as it
 // goes: same free nodes and edges (every decided edge re-checked exactly from both ends), same
 // roadmap paths; PreparedMap::build decides the base resolution's lattice.

@@ -155,7 +155,8 @@ inline constexpr int kProofFirstCells = 128;
 inline constexpr int kMinAlternativeCells = 32;
 inline constexpr int kMaxAlternativeCells = 128;
 /// The finer alternative (2x base) is searched only when the shortened corridors of base/2 and
-/// base differ by more than this fraction (or one found none). 0.5 %: on the generated
+/// base lie in different homotopy classes (sameWinding) and differ by more than this fraction
+/// (or one found none). 0.5 %: on the generated
 /// paper-200 / enclosed / narrow seeds (bench_speed) it skips the fine search on most
 /// queries while the median length / optimum moves < 0.1 % (p95 1.011 -> 1.024 on paper-200,
 /// 1.023 -> 1.043 on enclosed).
