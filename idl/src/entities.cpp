@@ -302,6 +302,17 @@ Status Writer<M>::write(const M& msg) {
 }
 
 template <typename M>
+Status Writer<M>::dispose(const M& msg) {
+  WireHolder<typename Traits<M>::Wire> wire;
+  if (Status s = toWire(msg, wire); !s) return s;
+  dds_return_t rc = dds_dispose(writer_, &wire.sample);
+  if (rc < 0) return ddsError("dds_dispose", rc);
+  rc = dds_unregister_instance(writer_, &wire.sample);
+  if (rc < 0) return ddsError("dds_unregister_instance", rc);
+  return {};
+}
+
+template <typename M>
 ClientId Writer<M>::guid() const {
   dds_guid_t g{};
   ClientId id{};

@@ -168,6 +168,17 @@ std::vector<MapVersion> MapRegistry::list() const {
   return out;
 }
 
+std::vector<MapVersion> MapRegistry::versions(const std::string& id) const {
+  std::lock_guard lock(mutex_);
+  std::vector<MapVersion> out;
+  auto it = maps_.find(id);
+  if (it == maps_.end()) return out;
+  for (const auto& [version, held] : it->second) {
+    out.push_back({id, version, held.map, held.grid, held.bytes});
+  }
+  return out;
+}
+
 std::size_t MapRegistry::size() const {
   std::lock_guard lock(mutex_);
   return maps_.size();

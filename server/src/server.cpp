@@ -113,6 +113,9 @@ struct Server::Impl {
   std::unique_ptr<ros2face::Ros2Host> ros2_host;
   std::unique_ptr<ros2face::Ros2Face> ros2;
   std::mutex last_failure_mutex;
+  // The (id, version) instances written to the registry topic (publishEntries).
+  std::mutex published_mutex;
+  std::map<std::string, std::set<std::uint32_t>> published;
   std::string last_failure;  // ServerStatus::last_failure
   std::unique_ptr<PlannerBackend> backend;
   std::unique_ptr<common::WorkerPool> pool;
@@ -296,7 +299,7 @@ struct Server::Impl {
               id.toString(), ack.map_id, ack.version, circles, store ? " and written" : "",
               msSince(t0), static_cast<double>(added.value().bytes) / 1048576.0,
               static_cast<double>(registry.heldBytes()) / 1048576.0, config.max_map_memory_mib);
-          publishEntry(added.value());
+          publishEntries(added.value().id);
         } else {
           ack.status = added.status();
           // The uploader learns the newest version held and can name the next one.
@@ -380,7 +383,7 @@ struct Server::Impl {
       log->info("map store: reloaded map '{}' v{} ({} circles) from {}", id, m.version, circles,
                 m.file);
     }
-    for (const auto& v : registry.list()) publishEntry(v);
+    for (const auto& v : registry.list()) publishEntries(v.id);
     log->info(
         "map store {}: {} map versions reloaded, {} files skipped, {} bytes held, in "
         "{:.0f} ms",
@@ -420,7 +423,7 @@ struct Server::Impl {
       }
       log->info("map '{}' v{} taken from the registry (another server holds it){}, in {:.1f} ms",
                 id, version, store ? ", written to the store" : "", msSince(t0));
-      publishEntry(added.value());
+      publishEntries(added.value().id);
     }
   }
 
@@ -435,15 +438,46 @@ struct Server::Impl {
     }
   }
 
-  void publishEntry(const MapVersion& v) {
-    dds::MapEntryMsg e;
-    e.version = v.version;
-    e.grid_cover = v.grid != nullptr;
-    e.map = v.map->map();
-    e.map.name = v.id;
-    if (auto st = entries.write(e); !st) {
-      errors.error("map '" + v.id + "': registry entry write failed: " + st.toString());
+  /// Brings the registry topic in line with the versions of `id` held: a new version is
+  /// written, an evicted one disposed. One instance per (id, version), so a client that
+  /// joins late can check a reply on any version this server still answers for. Called
+  /// after every change of an id's versions (upload, store reload, peer entry, ROS 2 map).
+  void publishEntries(const std::string& id) {
+    const auto held = registry.versions(id);
+    std::lock_guard<std::mutex> lock(published_mutex);
+    auto& written = published[id];
+    for (const auto& v : held) {
+      if (written.count(v.version)) continue;
+      dds::MapEntryMsg e;
+      e.version = v.version;
+      e.grid_cover = v.grid != nullptr;
+      e.map = v.map->map();
+      e.map.name = v.id;
+      if (auto st = entries.write(e); !st) {
+        errors.error("map '" + v.id + "' v" + std::to_string(v.version) +
+                     ": registry entry write failed: " + st.toString());
+        continue;
+      }
+      written.insert(v.version);
     }
+    for (auto it = written.begin(); it != written.end();) {
+      const std::uint32_t version = *it;
+      bool still = false;
+      for (const auto& v : held) still = still || v.version == version;
+      if (still) {
+        ++it;
+        continue;
+      }
+      dds::MapEntryMsg gone;
+      gone.version = version;
+      gone.map.name = id;
+      if (auto st = entries.dispose(gone); !st) {
+        errors.error("map '" + id + "' v" + std::to_string(version) +
+                     ": registry entry dispose failed: " + st.toString());
+      }
+      it = written.erase(it);
+    }
+    if (written.empty()) published.erase(id);
   }
 
   void publishStatus() {
@@ -500,7 +534,7 @@ struct Server::Impl::Ros2Bridge final : public ros2face::Ros2Host {
 
   common::Result<MapVersion> storeMap(std::shared_ptr<const common::GridMap> grid) override {
     auto added = s_.registry.addGrid(std::move(grid));
-    if (added) s_.publishEntry(added.value());
+    if (added) s_.publishEntries(added.value().id);
     return added;
   }
   common::Result<MapVersion> findMap(const std::string& id, std::uint32_t version) override {
@@ -601,11 +635,11 @@ common::Result<std::unique_ptr<Server>> Server::create(const ServerConfig& confi
             g.blocked_cells, common::unknownPolicyName(o.map.grid->unknownPolicy()), g.circles,
             g.max_intrusion, o.map.grid->robotRadius(), g.passages_tightened,
             g.passages_still_closed, g.time_ms);
-        s.publishEntry(o.map);
+        s.publishEntries(o.map.id);
       } else if (o.loaded()) {
         s.log->info("preloaded map '{}' v{} ({} circles) from {}", o.map.id, o.map.version,
                     o.map.map->map().circles.size(), o.file);
-        s.publishEntry(o.map);
+        s.publishEntries(o.map.id);
       } else if (!o.ignored.empty()) {
         s.log->info("file {} skipped: {}", o.file, o.ignored);
       } else {

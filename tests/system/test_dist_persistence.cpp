@@ -1,5 +1,5 @@
 // Persistence end to end (issue 10): hppmd --map-store keeps every acknowledged upload across
-// restarts and crashes. Domain ids 60-62 (50-59: the client unit tests).
+// restarts and crashes. Domain ids 60-62 and 79 (50-59: the client unit tests).
 //
 // MapStoreCrash: an upload storm against hppmd, kill -9 at a random moment, restart on the
 // same store; after every restart each acknowledged (map id, version) is held with the
@@ -145,14 +145,18 @@ TEST(MapStoreCrash, EveryAckedUploadSurvivesKillNine) {
       ASSERT_TRUE(newest.count(id))
           << "round " << round << ": acked map '" << id << "' v" << version << " lost";
       EXPECT_GE(newest[id], version) << id;
-      // The acked version is still held (versions_kept 2; at most one unacked upload of an
-      // id can have been written after it: the storm waits for each ack).
+      // The acked (or held after the last restart) version is still held: versions_kept 2,
+      // and at most one unacked upload of an id can have been written after it in the round
+      // (the storm waits for each ack and stops at the first failure).
       hppm::client::PlanQuery q{id, version, {0.5, 0.5}, {99.5, 99.5}, {}};
-      q.options.deadline_ms = 50;
+      // A definite answer on that version: planned and checked by the client on the entry
+      // it holds for it (an older held version too), not a timeout or an unverifiable reply.
+      q.options.deadline_ms = 5000;
       const auto r = client.plan(q, 20s);
-      EXPECT_NE(r.status, StatusCode::MapVersionMismatch)
-          << id << " v" << version << ": " << r.message;
-      EXPECT_NE(r.status, StatusCode::UnknownMap) << id << " v" << version << ": " << r.message;
+      EXPECT_TRUE(r.status == StatusCode::Ok || r.status == StatusCode::NoPath ||
+                  r.status == StatusCode::StartNotFree || r.status == StatusCode::GoalNotFree)
+          << "round " << round << ": '" << id << "' v" << version << ": "
+          << hppm::common::statusName(r.status) << ": " << r.message;
       auto got = client.getMap(id, 20s);
       ASSERT_TRUE(got) << got.status().toString();
       if (newest[id] == version) {
@@ -166,6 +170,17 @@ TEST(MapStoreCrash, EveryAckedUploadSurvivesKillNine) {
     }
     for (const auto& [id, v] : newest) {
       EXPECT_TRUE(sent.count(id)) << "held map '" << id << "' was never uploaded";
+    }
+    // A version held after a restart is durable, acknowledged or not: from now on it must
+    // survive like an acked one. (Without this, a kill after the write of an unacked v3 in
+    // one round and again after v4 in the next leaves 3 and 4 held and the acked v2 evicted,
+    // which versions_kept 2 allows.)
+    for (const auto& [id, v] : newest) {
+      auto& versions = acked[id];
+      if (!versions.empty() && versions.rbegin()->first >= v) continue;
+      auto got = client.getMap(id, 20s);
+      ASSERT_TRUE(got) << got.status().toString();
+      versions[v] = got.value();
     }
     if (round == rounds) {
       EXPECT_EQ(server.stop(), 0) << server.log();
@@ -252,6 +267,63 @@ TEST(MapStoreCrash, FullStoreRefusesUploadWithClearStatus) {
   EXPECT_EQ(again.stop(), 0);
   std::filesystem::remove_all(store);
   std::filesystem::remove(cfg);
+}
+
+// After a restart both held versions are on the registry topic again (one instance per
+// (id, version)): a client that joins then gets an answer checked on the older version too,
+// and a version evicted by a newer upload disappears from the topic.
+TEST(MapStoreCrash, LateClientPlansOnEveryHeldVersion) {
+  const std::uint32_t domain = 79;
+  const std::filesystem::path store = std::filesystem::path(HPPM_SYSTEST_LOG_DIR) /
+                                      ("map-store-versions-" + std::to_string(::getpid()));
+  std::filesystem::remove_all(store);
+  const std::vector<std::string> args = {"--map-store", store.string()};
+  std::mt19937_64 rng(11);
+  std::vector<Map> sent;
+  {
+    hppm::test::ServerProcess server({.domain = domain, .args = args, .maps = ""});
+    ASSERT_TRUE(server.start()) << server.error();
+    Client client = makeClient(domain);
+    ASSERT_TRUE(client.connect(20s));
+    for (int k = 0; k < 2; ++k) {
+      sent.push_back(randomMap("versions/m", rng, 300));
+      auto v = client.uploadMap(sent.back(), 10s);
+      ASSERT_TRUE(v) << v.status().toString();
+      EXPECT_EQ(v.value(), static_cast<std::uint32_t>(k + 1));
+    }
+    EXPECT_EQ(server.stop(), 0);
+  }
+  hppm::test::ServerProcess server({.domain = domain, .args = args, .maps = ""});
+  ASSERT_TRUE(server.start()) << server.error();
+  auto planOn = [&](Client& c, std::uint32_t version) {
+    hppm::client::PlanQuery q{"versions/m", version, {0.5, 0.5}, {99.5, 99.5}, {}};
+    q.options.deadline_ms = 5000;
+    return c.plan(q, 10s);
+  };
+  {
+    Client late = makeClient(domain);
+    ASSERT_TRUE(late.connect(20s));
+    for (std::uint32_t v : {1u, 2u}) {
+      const auto r = planOn(late, v);
+      EXPECT_EQ(r.status, StatusCode::Ok)
+          << "v" << v << ": " << hppm::common::statusName(r.status) << ": " << r.message;
+    }
+    sent.push_back(randomMap("versions/m", rng, 300));
+    auto v3 = late.uploadMap(sent.back(), 10s);
+    ASSERT_TRUE(v3) << v3.status().toString();
+    EXPECT_EQ(v3.value(), 3u);
+  }
+  // Another late client: v1 is evicted (versions_kept 2), v2 and v3 are held and checkable.
+  Client later = makeClient(domain);
+  ASSERT_TRUE(later.connect(20s));
+  EXPECT_EQ(planOn(later, 1).status, StatusCode::MapVersionMismatch);
+  for (std::uint32_t v : {2u, 3u}) {
+    const auto r = planOn(later, v);
+    EXPECT_EQ(r.status, StatusCode::Ok)
+        << "v" << v << ": " << hppm::common::statusName(r.status) << ": " << r.message;
+  }
+  EXPECT_EQ(server.stop(), 0);
+  std::filesystem::remove_all(store);
 }
 
 // The health file a container HEALTHCHECK reads: rewritten with every status publication.

@@ -164,6 +164,11 @@ class Writer {
   /// the topic's max_blocking_ms; Internal for other DDS errors.
   common::Status write(const M& msg);
 
+  /// Disposes and unregisters the instance `msg`'s key names (only its key fields are
+  /// used): readers learn it is gone, a late joiner no longer receives it, and the writer's
+  /// instance table drops it. @return Internal naming the DDS error on failure.
+  common::Status dispose(const M& msg);
+
   /// The writer's GUID as 16 bytes (used as the client id of a client's request writer).
   ClientId guid() const;
   /// Readers currently matched (publication-matched current count).

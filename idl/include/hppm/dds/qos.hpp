@@ -3,19 +3,19 @@
 /// Topic names and QoS, each defined in exactly one place (this header + qos.cpp). Readers and
 /// writers of hppm::dds take their QoS from here; nobody else sets QoS.
 ///
-/// | topic               | type          | dir             | reliability | durability      |
-/// history       | notes |
-/// |---------------------|---------------|-----------------|-------------|-----------------|---------------|-------|
-/// | hppm/map_upload     | MapUpload     | client -> server| RELIABLE    | TRANSIENT_LOCAL |
-/// KEEP_LAST 1   | key map_id: a late/restarted server still sees the uploads | | hppm/map_registry
-/// | MapEntry      | server -> all   | RELIABLE    | TRANSIENT_LOCAL | KEEP_LAST 1   | key map_id;
-/// liveliness 1 s | | hppm/map_ack        | MapUploadAck  | server -> client| RELIABLE    |
-/// VOLATILE        | KEEP_LAST 8   | key client_id+seq; unregistered after write; liveliness 1 s |
-/// | hppm/plan_request   | PlanRequest   | client -> server| RELIABLE    | VOLATILE        |
-/// KEEP_ALL      | key client_id+seq; unregistered after write | | hppm/plan_reply     | PlanReply
-/// | server -> client| RELIABLE    | VOLATILE        | KEEP_LAST 8   | key client_id+seq;
-/// unregistered after write; liveliness 1 s | | hppm/server_status  | ServerStatus  | server -> all
-/// | RELIABLE    | TRANSIENT_LOCAL | KEEP_LAST 1   | key server_id; liveliness 1 s |
+/// Topic: type, direction; reliability, durability, history; key and notes.
+/// - hppm/map_upload: MapUpload, client -> server; RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 1;
+///   key map_id: a late/restarted server still sees the uploads.
+/// - hppm/map_registry: MapEntry, server -> all; RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 1;
+///   key map_id+version (one instance per held version, disposed when evicted); liveliness 1 s.
+/// - hppm/map_ack: MapUploadAck, server -> client; RELIABLE, VOLATILE, KEEP_LAST 8;
+///   key client_id+seq; unregistered after write; liveliness 1 s.
+/// - hppm/plan_request: PlanRequest, client -> server; RELIABLE, VOLATILE, KEEP_ALL;
+///   key client_id+seq; unregistered after write.
+/// - hppm/plan_reply: PlanReply, server -> client; RELIABLE, VOLATILE, KEEP_LAST 8;
+///   key client_id+seq; unregistered after write; liveliness 1 s.
+/// - hppm/server_status: ServerStatus, server -> all; RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 1;
+///   key server_id; liveliness 1 s.
 ///
 /// Why: replies are KEEP_LAST, never KEEP_ALL: with a KEEP_ALL reply writer one frozen client
 /// blocked replies to every client (measured, ../shared/notes/cyclonedds.md). Every reply is

@@ -71,6 +71,9 @@ class MapRegistry {
   /// The newest version of every id, ordered by id.
   std::vector<MapVersion> list() const;
 
+  /// Every held version of `id`, oldest first (empty when the id is not held).
+  std::vector<MapVersion> versions(const std::string& id) const;
+
   /// Number of distinct ids held.
   std::size_t size() const;
 
