@@ -71,6 +71,34 @@ double capForEndpoints(double mag, double ca, double cb, double scale) noexcept 
   return diff * mag > limit ? limit / diff : mag;
 }
 
+// R of eq. 16 for wall w at q, as ObstacleField::evaluate reports it (min_c) for a field of
+// that wall alone with p = 1: the same arithmetic in the same order (field.cpp), so the same
+// value bit for bit, without building a field (and its allocations) for two evaluations.
+double wallMinC(const SuperellipseWall& w, Vec2 q) noexcept {
+  const double inv_alpha = 1.0 / w.alpha, inv_beta = 1.0 / w.beta;
+  const int eta = std::max(1, w.eta);
+  auto evenPower = [eta](double u, double& value, double& derivative) {
+    const double u2 = u * u;
+    double pw = 1.0;  // u2^(eta - 1)
+    for (int k = 1; k < eta; ++k) pw *= u2;
+    value = pw * u2;
+    derivative = 2.0 * eta * pw * u;
+  };
+  double pu, du, pv, dv;
+  evenPower((q.x - w.centre.x) * inv_alpha, pu, du);
+  evenPower((q.y - w.centre.y) * inv_beta, pv, dv);
+  const double r = pu + pv - 1.0;  // eq. 16
+  const double inv = 1.0 / r;
+  const double t = 0.5 * inv;  // eq. 15 with p = 1
+  const double fw = 0.0 + t;
+  const double fx = 0.0 - t * inv * du * inv_alpha;
+  const double fy = 0.0 - t * inv * dv * inv_beta;
+  constexpr double kNone = std::numeric_limits<double>::max();  // no circle: min C untouched
+  double min_c = (r < kNone || r != r) ? r : kNone;
+  if (!std::isfinite(fw) || !std::isfinite(fx) || !std::isfinite(fy)) min_c = std::min(min_c, 0.0);
+  return min_c;
+}
+
 }  // namespace
 
 std::vector<std::uint32_t> clusterCircles(std::span<const Circle> circles) {
@@ -238,11 +266,8 @@ std::vector<SuperellipseWall> legWalls(const Bounds& rect, Vec2 a, Vec2 b,
       }
       double mag = overrides.wall;
       if (!(mag > 0.0)) {
-        SuperellipseWall unit = w;
-        unit.p = 1.0;
-        const ObstacleField one({}, {}, std::span<const SuperellipseWall>(&unit, 1));
-        mag = capForEndpoints(tuning::kWallRepulsionGain * s, one.evaluate(a).min_c,
-                              one.evaluate(b).min_c, s * len);
+        mag = capForEndpoints(tuning::kWallRepulsionGain * s, wallMinC(w, a), wallMinC(w, b),
+                              s * len);
       }
       w.p = (signedSide(a, b, probe) < 0.0 ? -1.0 : 1.0) * mag;
       walls.push_back(w);

@@ -500,7 +500,7 @@ void fit(SearchScratch& s, std::size_t cells) {
 
 std::optional<Polyline> roadmapPath(const FreeSpaceGrid& grid, const CircleIndex& index, Vec2 start,
                                     Vec2 goal, const StopCondition& stop, StatusCode& stop_code,
-                                    const LatticeEdges* edges) {
+                                    const LatticeEdges* edges, double heuristic_weight) {
   stop_code = StatusCode::Ok;
   const std::size_t n = grid.cells();
   Lattice lat{grid, index, edges, std::vector<std::uint8_t>(edges != nullptr ? 0 : n, kUnknown)};
@@ -594,8 +594,8 @@ std::optional<Polyline> roadmapPath(const FreeSpaceGrid& grid, const CircleIndex
         sc.stamp[m] = open_mark;
         sc.g[m] = ng;
         sc.parent[m] = static_cast<std::int32_t>(c);
-        push({ng + tuning::kLatticeHeuristicWeight * heuristic(i + kMoves[k][0], j + kMoves[k][1]),
-              ng, static_cast<std::uint32_t>(m)});
+        push({ng + heuristic_weight * heuristic(i + kMoves[k][0], j + kMoves[k][1]), ng,
+              static_cast<std::uint32_t>(m)});
       }
       continue;
     }
@@ -610,8 +610,7 @@ std::optional<Polyline> roadmapPath(const FreeSpaceGrid& grid, const CircleIndex
       sc.stamp[m] = open_mark;
       sc.g[m] = ng;
       sc.parent[m] = static_cast<std::int32_t>(c);
-      push({ng + tuning::kLatticeHeuristicWeight * heuristic(a, b), ng,
-            static_cast<std::uint32_t>(m)});
+      push({ng + heuristic_weight * heuristic(a, b), ng, static_cast<std::uint32_t>(m)});
     }
   }
   if (!found) return std::nullopt;

@@ -26,6 +26,7 @@
 #include "hppm/common/map.hpp"
 #include "hppm/common/status.hpp"
 #include "hppm/common/stop_condition.hpp"
+#include "hppm/common/tuning.hpp"
 #include "numerics/spatial_grid.hpp"
 
 namespace hppm::common::detail {
@@ -188,7 +189,8 @@ SeparationProof proveSeparated(const FreeSpaceGrid& grid, const OverComponents& 
 /// answer either way up to which of an edge's two directions was tested.
 std::optional<Polyline> roadmapPath(const FreeSpaceGrid& grid, const CircleIndex& index, Vec2 start,
                                     Vec2 goal, const StopCondition& stop, StatusCode& stop_code,
-                                    const LatticeEdges* edges = nullptr);
+                                    const LatticeEdges* edges = nullptr,
+                                    double heuristic_weight = tuning::kLatticeHeuristicWeight);
 
 /// Whether the closed loop p (A -> B) followed by q reversed (B -> A) has winding number 0
 /// around every circle centre, i.e. p and q pass every circle on the same side. For the

@@ -8,7 +8,8 @@
 //    separating chain, at the cost of one label comparison. Then the exact lattice A* (roadmap;
 //    its lattice decided once per map, LatticeEdges) at the base resolution and half it, and at
 //    twice it when those two disagree (different homotopy classes, sameWinding, with lengths
-//    more than kFineLevelAgreement apart, or one found none); each roadmap is shortcut (greedy
+//    more than kFineLevelAgreement apart, or one found none; that third opinion on the class
+//    is a greedy search, kFineLatticeHeuristicWeight); each roadmap is shortcut (greedy
 //    visibility, exact checks; tuning::kCorridorShortenPasses relaxation passes) into a corridor
 //    and the shortest corridor picks the homotopy class. When no lattice connects the points: flood
 //    fill again, refine the resolution, up to kMaxRoadmapCells; still undecided -> Failed, saying
@@ -60,6 +61,7 @@ struct Roadmap {
   std::optional<Polyline> path;
   Polyline corridor;
   StatusCode stop_code = StatusCode::Ok;
+  double weight = tuning::kLatticeHeuristicWeight;
 };
 
 // The roadmap search of step 2 on one map, A -> B. Each refusal fills `res` (the final
@@ -84,8 +86,9 @@ class RoadmapSearch {
     }
     if (base > tuning::kProofFirstCells && separatedByComponents(base)) return std::nullopt;
     std::vector<Roadmap> attempts;
-    if (base / 2 >= tuning::kMinAlternativeCells) attempts.push_back({base / 2, {}, {}, {}});
-    attempts.push_back({base, {}, {}, {}});
+    if (base / 2 >= tuning::kMinAlternativeCells)
+      attempts.push_back({base / 2, {}, {}, {}, tuning::kLatticeHeuristicWeight});
+    attempts.push_back({base, {}, {}, {}, tuning::kLatticeHeuristicWeight});
     searchInParallel(attempts, executor);
     // The finer neighbour only when the coarse ones disagree (their shortened corridors lie in
     // different homotopy classes and differ by more than kFineLevelAgreement, or one found no
@@ -113,7 +116,7 @@ class RoadmapSearch {
         hi = lo;
       }
       if (need || hi > lo * (1.0 + tuning::kFineLevelAgreement)) {
-        std::vector<Roadmap> fine{{base * 2, {}, {}, {}}};
+        std::vector<Roadmap> fine{{base * 2, {}, {}, {}, tuning::kFineLatticeHeuristicWeight}};
         searchInParallel(fine, executor);
         attempts.push_back(std::move(fine.front()));
       }
@@ -146,7 +149,7 @@ class RoadmapSearch {
         try {
           const auto grid = map_.roadmaps->grid(ptr->level);
           ptr->path = roadmapPath(*grid, index_, a_, b_, stop_, ptr->stop_code,
-                                  map_.roadmaps->edges(ptr->level));
+                                  map_.roadmaps->edges(ptr->level), ptr->weight);
           if (ptr->path) ptr->corridor = corridorOf(*ptr->path);
         } catch (...) {
           ptr->path.reset();

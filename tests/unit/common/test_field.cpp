@@ -9,6 +9,7 @@
 
 #include "hppm/common/field.hpp"
 #include "hppm/common/path_validator.hpp"
+#include "hppm/common/tuning.hpp"
 #include "numerics/repulsion.hpp"
 #include "numerics/spatial_grid.hpp"
 
@@ -171,6 +172,47 @@ TEST(Repulsion, OverlappingCirclesShareOneSign) {
   EXPECT_EQ(p[0] > 0.0, p[2] > 0.0);
   // The cluster's extent midpoint is above the line: same sign as a circle far above.
   EXPECT_EQ(p[0] > 0.0, detail::signedSide(a, b, {0.5, 0.9}) > 0.0);
+}
+
+// Each wall's |p| is the rule's kWallRepulsionGain * s capped for the endpoint imbalance
+// (repulsion.cpp) with R of eq. 16 at A and B exactly as a field holding that wall alone
+// evaluates it (legWalls computes R without building such a field; bit-identical).
+TEST(Repulsion, LegWallMagnitudesAreCappedWithTheFieldsOwnR) {
+  std::mt19937_64 rng(9);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  int capped = 0, walls_seen = 0;
+  for (int q = 0; q < 300; ++q) {
+    const double w = 0.02 + u(rng), h = 0.02 + u(rng);
+    const Vec2 lo{u(rng), u(rng)};
+    const Bounds r{lo, {lo.x + w, lo.y + h}};
+    // End points anywhere inside, also right at a side (where the cap bites).
+    auto inside = [&](bool at_side) {
+      Vec2 p{r.min.x + w * u(rng), r.min.y + h * u(rng)};
+      if (at_side) p.x = r.min.x + 1e-4 * w * u(rng);
+      return p;
+    };
+    const Vec2 a = inside(q % 3 == 0), b = inside(false);
+    const double s = detail::linearScale(a, b), len = std::hypot(b.x - a.x, b.y - a.y);
+    for (const SuperellipseWall& wall : detail::legWalls(r, a, b, {})) {
+      SuperellipseWall unit = wall;
+      unit.p = 1.0;
+      const ObstacleField one({}, {}, std::vector<SuperellipseWall>{unit});
+      const double ra = one.evaluate(a).min_c, rb = one.evaluate(b).min_c;
+      double expected = tuning::kWallRepulsionGain * s;
+      if (ra > 0.0 && rb > 0.0) {
+        const double diff = std::abs(0.5 / ra - 0.5 / rb);
+        const double limit = tuning::kEndpointImbalance * (s * len);
+        if (diff * expected > limit) {
+          expected = limit / diff;
+          ++capped;
+        }
+      }
+      EXPECT_EQ(std::abs(wall.p), expected) << "leg " << q;
+      ++walls_seen;
+    }
+  }
+  EXPECT_GT(capped, 10);
+  EXPECT_GT(walls_seen, 1200);
 }
 
 TEST(Repulsion, LegWallsAreSplitWhereTheLineLeavesAndSignedBySide) {

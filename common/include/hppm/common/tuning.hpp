@@ -171,6 +171,14 @@ inline constexpr int kCorridorShortenPasses = 0;
 /// Weight on the A* heuristic of the lattice search. 1 is optimal on the lattice; 1.03
 /// expands 2-3x fewer cells on the random maps while the shortened length changes < 0.1 %.
 inline constexpr double kLatticeHeuristicWeight = 1.03;
+/// Weight of the fine (2x base) alternative's search, which runs only when the two coarse
+/// corridors differ in class and so is a third opinion on the class, not the corridor
+/// itself: a greedy search (2) finds the gaps nearest the straight line that the finer
+/// lattice opens, at a fraction of the expansions. Bench_speed (issue 9, callgrind, 1 round):
+/// paper-200 60.1 M -> 48.5 M instructions, enclosed 55.9 M -> 50.6 M; len/opt median /
+/// p95 paper-200 1.0041 / 1.0235 -> 1.0052 / 1.0336, enclosed 1.0040 / 1.0226 -> 1.0037 /
+/// 1.0309, narrow 1.0082 -> 1.0091 median (1.3: the same quality for fewer savings).
+inline constexpr double kFineLatticeHeuristicWeight = 2.0;
 
 /// The robust strategy hands its tasks (roadmap resolutions, legs) to the executor only on
 /// maps with at least this many circles; smaller maps run serially on the calling thread
