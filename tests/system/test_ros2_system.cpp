@@ -35,7 +35,13 @@ const common::OccupancyGrid& turtlebotGrid() {
     auto g = common::loadMapServerMap(std::string(HPPM_TEST_DATA_DIR) +
                                       "/maps/real/robotis-turtlebot3_world/map.yaml");
     EXPECT_TRUE(g) << g.status().toString();
-    return g ? g.value() : common::OccupancyGrid{};
+    if (!g) return common::OccupancyGrid{};
+    // nav_msgs/MapMetaData carries the resolution as float32 (rosGrid below), so the grid
+    // hppmd holds has float(0.05) cells; the paths are checked on that grid, not on one whose
+    // cells drift by up to ~1.5e-7 m from it across the map.
+    common::OccupancyGrid out = g.value();
+    out.resolution = static_cast<double>(static_cast<float>(out.resolution));
+    return out;
   }();
   return grid;
 }
