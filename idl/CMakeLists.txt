@@ -17,6 +17,7 @@ add_library(hppm_dds STATIC
   src/convert.cpp
   src/entities.cpp
   src/qos.cpp
+  src/raw.cpp
   src/messages.cpp)
 add_library(hppm::dds ALIAS hppm_dds)
 set_target_properties(hppm_dds PROPERTIES EXPORT_NAME dds OUTPUT_NAME hppm_dds)

@@ -2,9 +2,6 @@
 
 #include <dds/dds.h>
 
-#include <cstring>
-#include <utility>
-
 #include "wire.hpp"
 
 namespace hppm::ros2 {
@@ -17,9 +14,7 @@ namespace {
 // How long a RELIABLE write may block on a full history before it fails with Timeout.
 constexpr dds_duration_t kMaxBlocking = DDS_SECS(1);
 
-Status ddsError(const char* what, dds_return_t rc) {
-  return {StatusCode::Internal, std::string(what) + ": " + dds_strretcode(rc)};
-}
+using dds::raw::error;
 
 struct Qos {
   dds_qos_t* q = dds_create_qos();
@@ -60,38 +55,10 @@ void fillQos(const EndpointSpec& spec, bool writer, dds_qos_t* q) {
   }
 }
 
-std::string userDataOf(const dds_qos_t* qos) {
-  void* value = nullptr;
-  std::size_t size = 0;
-  if (!qos || !dds_qget_userdata(qos, &value, &size) || !value) return {};
-  std::string s(static_cast<const char*>(value), size);
-  dds_free(value);
-  return s;
-}
-
-void freeEndpoint(dds_builtintopic_endpoint_t* ep) {
-  if (!ep) return;
-  dds_delete_qos(ep->qos);
-  dds_free(ep->topic_name);
-  dds_free(ep->type_name);
-  dds_free(ep);
-}
-
-void deleteEntity(Entity& e) noexcept {
-  if (e > 0) dds_delete(e);
-  e = 0;
-}
-
 }  // namespace
 
 std::array<std::uint8_t, 16> participantGuid(const dds::Participant& participant) {
-  std::array<std::uint8_t, 16> out{};
-  dds_guid_t g{};
-  if (dds_get_guid(participant.handle(), &g) == DDS_RETCODE_OK) {
-    static_assert(sizeof(g.v) == 16);
-    std::memcpy(out.data(), g.v, out.size());
-  }
-  return out;
+  return dds::raw::guid(participant.handle());
 }
 
 // ---- Reader -------------------------------------------------------------------------------
@@ -102,87 +69,47 @@ common::Result<Reader<M>> Reader<M>::create(const dds::Participant& participant,
   Reader r;
   Qos qos;
   fillQos(spec, false, qos.q);
-  r.topic_ = dds_create_topic(participant.handle(), detail::WireTraits<M>::descriptor(),
-                              spec.topic.c_str(), nullptr, nullptr);
-  if (r.topic_ < 0) return ddsError(("dds_create_topic \"" + spec.topic + "\"").c_str(), r.topic_);
-  r.reader_ = dds_create_reader(participant.handle(), r.topic_, qos.q, nullptr);
-  if (r.reader_ < 0) return ddsError("dds_create_reader", r.reader_);
-  r.read_condition_ = dds_create_readcondition(r.reader_, DDS_ANY_STATE);
-  if (r.read_condition_ < 0) return ddsError("dds_create_readcondition", r.read_condition_);
-  return r;
-}
-
-template <typename M>
-Reader<M>::Reader(Reader&& other) noexcept
-    : topic_(std::exchange(other.topic_, 0)),
-      reader_(std::exchange(other.reader_, 0)),
-      read_condition_(std::exchange(other.read_condition_, 0)) {}
-
-template <typename M>
-Reader<M>& Reader<M>::operator=(Reader&& other) noexcept {
-  if (this != &other) {
-    release();
-    topic_ = std::exchange(other.topic_, 0);
-    reader_ = std::exchange(other.reader_, 0);
-    read_condition_ = std::exchange(other.read_condition_, 0);
+  r.topic_ = OwnedEntity(dds_create_topic(participant.handle(), detail::WireTraits<M>::descriptor(),
+                                          spec.topic.c_str(), nullptr, nullptr));
+  if (!r.topic_.valid()) {
+    return error(("dds_create_topic \"" + spec.topic + "\"").c_str(), r.topic_.get());
   }
-  return *this;
-}
-
-template <typename M>
-void Reader<M>::release() noexcept {
-  read_condition_ = 0;  // deleted with its reader
-  deleteEntity(reader_);
-  deleteEntity(topic_);
-}
-
-template <typename M>
-Reader<M>::~Reader() {
-  release();
+  r.reader_ = OwnedEntity(dds_create_reader(participant.handle(), r.topic_.get(), qos.q, nullptr));
+  if (!r.reader_.valid()) return error("dds_create_reader", r.reader_.get());
+  r.read_condition_ = OwnedEntity(dds_create_readcondition(r.reader_.get(), DDS_ANY_STATE));
+  if (!r.read_condition_.valid()) {
+    return error("dds_create_readcondition", r.read_condition_.get());
+  }
+  return r;
 }
 
 template <typename M>
 std::vector<Received<M>> Reader<M>::take(std::size_t max_samples) {
   using W = typename detail::WireTraits<M>::Wire;
   std::vector<Received<M>> out;
-  if (reader_ <= 0 || max_samples == 0) return out;
-  constexpr std::size_t kBatch = 8;
-  void* samples[kBatch];
-  dds_sample_info_t infos[kBatch];
-  while (out.size() < max_samples) {
-    const std::size_t want = std::min(kBatch, max_samples - out.size());
-    samples[0] = nullptr;  // loan
-    const dds_return_t n = dds_take(reader_, samples, infos, want, static_cast<uint32_t>(want));
-    if (n <= 0) break;
-    for (dds_return_t i = 0; i < n; ++i) {
-      if (!infos[i].valid_data) continue;
-      Received<M> rec;
-      detail::fromWire(*static_cast<const W*>(samples[i]), rec.msg);
-      rec.publication_handle = infos[i].publication_handle;
-      rec.source_timestamp_ns = infos[i].source_timestamp;
-      out.push_back(std::move(rec));
-    }
-    dds_return_loan(reader_, samples, n);
-    if (static_cast<std::size_t>(n) < want) break;
-  }
+  dds::raw::take(reader_.get(), max_samples,
+                 [&](const void* sample, const dds::raw::SampleInfo& info) {
+                   if (!info.valid_data) return;  // instance-state notification: consumed
+                   Received<M> rec;
+                   detail::fromWire(*static_cast<const W*>(sample), rec.msg);
+                   rec.publication_handle = info.publication_handle;
+                   rec.source_timestamp_ns = info.source_timestamp_ns;
+                   out.push_back(std::move(rec));
+                 });
   return out;
 }
 
 template <typename M>
 std::uint32_t Reader<M>::matchedWriters() const {
-  dds_subscription_matched_status_t st{};
-  if (dds_get_subscription_matched_status(reader_, &st) < 0) return 0;
-  return st.current_count;
+  return dds::raw::matchedWriters(reader_.get());
 }
 
 template <typename M>
 std::optional<std::string> Reader<M>::matchedWriterUserData(
     std::uint64_t publication_handle) const {
-  dds_builtintopic_endpoint_t* ep = dds_get_matched_publication_data(reader_, publication_handle);
+  auto ep = dds::raw::matchedWriterEndpoint(reader_.get(), publication_handle);
   if (!ep) return std::nullopt;
-  std::string s = userDataOf(ep->qos);
-  freeEndpoint(ep);
-  return s;
+  return std::string(ep->user_data.begin(), ep->user_data.end());
 }
 
 // ---- Writer -------------------------------------------------------------------------------
@@ -193,76 +120,33 @@ common::Result<Writer<M>> Writer<M>::create(const dds::Participant& participant,
   Writer w;
   Qos qos;
   fillQos(spec, true, qos.q);
-  w.topic_ = dds_create_topic(participant.handle(), detail::WireTraits<M>::descriptor(),
-                              spec.topic.c_str(), nullptr, nullptr);
-  if (w.topic_ < 0) return ddsError(("dds_create_topic \"" + spec.topic + "\"").c_str(), w.topic_);
-  w.writer_ = dds_create_writer(participant.handle(), w.topic_, qos.q, nullptr);
-  if (w.writer_ < 0) return ddsError("dds_create_writer", w.writer_);
-  return w;
-}
-
-template <typename M>
-Writer<M>::Writer(Writer&& other) noexcept
-    : topic_(std::exchange(other.topic_, 0)), writer_(std::exchange(other.writer_, 0)) {}
-
-template <typename M>
-Writer<M>& Writer<M>::operator=(Writer&& other) noexcept {
-  if (this != &other) {
-    release();
-    topic_ = std::exchange(other.topic_, 0);
-    writer_ = std::exchange(other.writer_, 0);
+  w.topic_ = OwnedEntity(dds_create_topic(participant.handle(), detail::WireTraits<M>::descriptor(),
+                                          spec.topic.c_str(), nullptr, nullptr));
+  if (!w.topic_.valid()) {
+    return error(("dds_create_topic \"" + spec.topic + "\"").c_str(), w.topic_.get());
   }
-  return *this;
-}
-
-template <typename M>
-void Writer<M>::release() noexcept {
-  deleteEntity(writer_);
-  deleteEntity(topic_);
-}
-
-template <typename M>
-Writer<M>::~Writer() {
-  release();
+  w.writer_ = OwnedEntity(dds_create_writer(participant.handle(), w.topic_.get(), qos.q, nullptr));
+  if (!w.writer_.valid()) return error("dds_create_writer", w.writer_.get());
+  return w;
 }
 
 template <typename M>
 Status Writer<M>::write(const M& msg) {
   detail::WireHolder<typename detail::WireTraits<M>::Wire> wire;
   if (Status s = detail::toWire(msg, wire); !s) return s;
-  const dds_return_t rc = dds_write(writer_, &wire.sample);
-  if (rc == DDS_RETCODE_TIMEOUT) {
-    return {StatusCode::Timeout, "dds_write: blocked longer than max_blocking_time"};
-  }
-  if (rc < 0) return ddsError("dds_write", rc);
-  return {};
+  return dds::raw::write(writer_.get(), &wire.sample);
 }
 
 template <typename M>
 std::uint32_t Writer<M>::matchedReaders() const {
-  dds_publication_matched_status_t st{};
-  if (dds_get_publication_matched_status(writer_, &st) < 0) return 0;
-  return st.current_count;
+  return dds::raw::matchedReaders(writer_.get());
 }
 
 template <typename M>
 std::vector<std::string> Writer<M>::matchedReaderUserData() const {
   std::vector<std::string> out;
-  std::vector<dds_instance_handle_t> handles(16);
-  for (;;) {
-    const dds_return_t n = dds_get_matched_subscriptions(writer_, handles.data(), handles.size());
-    if (n < 0) return out;
-    if (static_cast<std::size_t>(n) <= handles.size()) {
-      handles.resize(static_cast<std::size_t>(n));
-      break;
-    }
-    handles.resize(static_cast<std::size_t>(n) + 16);  // more matched since: ask again
-  }
-  for (const auto h : handles) {
-    dds_builtintopic_endpoint_t* ep = dds_get_matched_subscription_data(writer_, h);
-    if (!ep) continue;  // unmatched meanwhile
-    out.push_back(userDataOf(ep->qos));
-    freeEndpoint(ep);
+  for (const auto& ep : dds::raw::matchedReaderEndpoints(writer_.get())) {
+    out.emplace_back(ep.user_data.begin(), ep.user_data.end());
   }
   return out;
 }
@@ -270,7 +154,7 @@ std::vector<std::string> Writer<M>::matchedReaderUserData() const {
 template <typename M>
 std::uint64_t Writer<M>::instanceHandle() const {
   dds_instance_handle_t ih = 0;
-  if (dds_get_instance_handle(writer_, &ih) < 0) return 0;
+  if (dds_get_instance_handle(writer_.get(), &ih) < 0) return 0;
   return ih;
 }
 

@@ -25,9 +25,9 @@
 ///
 /// Thread-safety: all operations may be called from any thread (Cyclone's API is thread-safe);
 /// take() on one reader from several threads is safe but splits the samples between them.
-/// Objects are move-only; destroying one deletes its DDS entities (a participant deletes
-/// everything it contains, so destroy readers/writers first or together).
-/// No function throws except on std::bad_alloc.
+/// Objects are move-only (OwnedEntity members); destroying one deletes its DDS entities (a
+/// participant deletes everything it contains, so destroy readers/writers first or together). No
+/// function throws except on std::bad_alloc.
 
 #include <chrono>
 #include <cstddef>
@@ -39,11 +39,9 @@
 #include "hppm/common/status.hpp"
 #include "hppm/dds/messages.hpp"
 #include "hppm/dds/qos.hpp"
+#include "hppm/dds/raw.hpp"
 
 namespace hppm::dds {
-
-/// A DDS entity handle (dds_entity_t).
-using Entity = std::int32_t;
 
 /// A domain participant. Honours CYCLONEDDS_URI (the loopback profile in tests).
 class Participant {
@@ -51,18 +49,12 @@ class Participant {
   /// Creates a participant on `domain_id`. @return Internal naming the DDS error on failure.
   static common::Result<Participant> create(std::uint32_t domain_id);
 
-  Participant(Participant&& other) noexcept;
-  Participant& operator=(Participant&& other) noexcept;
-  Participant(const Participant&) = delete;
-  Participant& operator=(const Participant&) = delete;
-  ~Participant();
-
-  Entity handle() const noexcept { return handle_; }
+  Entity handle() const noexcept { return handle_.get(); }
   std::uint32_t domainId() const noexcept { return domain_id_; }
 
  private:
   Participant(Entity handle, std::uint32_t domain_id) : handle_(handle), domain_id_(domain_id) {}
-  Entity handle_ = 0;
+  OwnedEntity handle_;
   std::uint32_t domain_id_ = 0;
 };
 
@@ -106,12 +98,6 @@ class Reader {
   /// @return Internal naming the DDS error on failure.
   static common::Result<Reader> create(const Participant& participant, ReaderOptions options = {});
 
-  Reader(Reader&& other) noexcept;
-  Reader& operator=(Reader&& other) noexcept;
-  Reader(const Reader&) = delete;
-  Reader& operator=(const Reader&) = delete;
-  ~Reader();
-
   /// Takes up to `max_samples` samples (loaned, returned before this returns), converts and
   /// validates each. Instance-state notifications (dispose/unregister, no data) are consumed
   /// and not returned. Never blocks.
@@ -130,16 +116,15 @@ class Reader {
   /// Writers currently alive by their liveliness QoS (drops ~1 lease after a kill -9).
   std::uint32_t aliveWriters() const;
 
-  Entity handle() const noexcept { return reader_; }
+  Entity handle() const noexcept { return reader_.get(); }
   /// A read condition that is triggered while any sample is in the reader (attach to a WaitSet).
-  Entity readCondition() const noexcept { return read_condition_; }
+  Entity readCondition() const noexcept { return read_condition_.get(); }
 
  private:
   Reader() = default;
-  void release() noexcept;
-  Entity topic_ = 0;
-  Entity reader_ = 0;
-  Entity read_condition_ = 0;
+  OwnedEntity topic_;  // destroyed last: after its reader
+  OwnedEntity reader_;
+  OwnedEntity read_condition_;
   Limits limits_;
   bool instance_states_ = false;
   std::unique_ptr<ClientId> filter_client_;  // stable address: the filter's argument
@@ -152,12 +137,6 @@ class Writer {
  public:
   /// @return Internal naming the DDS error on failure.
   static common::Result<Writer> create(const Participant& participant);
-
-  Writer(Writer&& other) noexcept;
-  Writer& operator=(Writer&& other) noexcept;
-  Writer(const Writer&) = delete;
-  Writer& operator=(const Writer&) = delete;
-  ~Writer();
 
   /// Converts and writes. @return Ok; InvalidRequest / RequestTooLarge when the message
   /// does not fit the wire type (names the field); Timeout when the write blocked longer than
@@ -176,34 +155,28 @@ class Writer {
   /// The participants (GUIDs) of every matched reader.
   std::vector<ClientId> matchedReaderParticipants() const;
 
-  Entity handle() const noexcept { return writer_; }
+  Entity handle() const noexcept { return writer_.get(); }
 
  private:
   Writer() = default;
-  void release() noexcept;
-  Entity topic_ = 0;
-  Entity writer_ = 0;
+  OwnedEntity topic_;  // destroyed last: after its writer
+  OwnedEntity writer_;
 };
 
 /// A condition the application triggers (to wake a WaitSet, e.g. on shutdown).
 class GuardCondition {
  public:
   static common::Result<GuardCondition> create(const Participant& participant);
-  GuardCondition(GuardCondition&& other) noexcept;
-  GuardCondition& operator=(GuardCondition&& other) noexcept;
-  GuardCondition(const GuardCondition&) = delete;
-  GuardCondition& operator=(const GuardCondition&) = delete;
-  ~GuardCondition();
 
   /// Sets the condition (wakes waiters). Thread-safe.
   void trigger() noexcept;
   /// Clears the condition; @return whether it was set.
   bool reset() noexcept;
-  Entity handle() const noexcept { return handle_; }
+  Entity handle() const noexcept { return handle_.get(); }
 
  private:
   explicit GuardCondition(Entity handle) : handle_(handle) {}
-  Entity handle_ = 0;
+  OwnedEntity handle_;
 };
 
 /// A waitset over read conditions and guard conditions; each attachment carries a token
@@ -211,11 +184,6 @@ class GuardCondition {
 class WaitSet {
  public:
   static common::Result<WaitSet> create(const Participant& participant);
-  WaitSet(WaitSet&& other) noexcept;
-  WaitSet& operator=(WaitSet&& other) noexcept;
-  WaitSet(const WaitSet&) = delete;
-  WaitSet& operator=(const WaitSet&) = delete;
-  ~WaitSet();
 
   /// Attaches a condition or entity handle with a token. @return Internal on DDS error.
   common::Status attach(Entity condition, std::intptr_t token);
@@ -232,11 +200,11 @@ class WaitSet {
   /// @return the tokens of the triggered attachments (empty on timeout or error).
   std::vector<std::intptr_t> wait(std::chrono::nanoseconds timeout);
 
-  Entity handle() const noexcept { return handle_; }
+  Entity handle() const noexcept { return handle_.get(); }
 
  private:
   explicit WaitSet(Entity handle) : handle_(handle) {}
-  Entity handle_ = 0;
+  OwnedEntity handle_;
 };
 
 /// 16 random bytes (std::random_device), e.g. a server instance id.

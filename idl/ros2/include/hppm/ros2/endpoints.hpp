@@ -39,6 +39,7 @@
 namespace hppm::ros2 {
 
 using dds::Entity;
+using dds::OwnedEntity;
 
 /// The QoS of one endpoint, in rmw_qos_profile_t terms (rmw_cyclonedds's
 /// create_readwrite_qos maps these onto DDS one to one).
@@ -75,12 +76,6 @@ class Reader {
   static common::Result<Reader> create(const dds::Participant& participant,
                                        const EndpointSpec& spec);
 
-  Reader(Reader&& other) noexcept;
-  Reader& operator=(Reader&& other) noexcept;
-  Reader(const Reader&) = delete;
-  Reader& operator=(const Reader&) = delete;
-  ~Reader();
-
   /// Takes up to `max_samples` samples and converts them (loans are returned before this
   /// returns). Instance-state notifications are consumed and not returned. Never blocks.
   std::vector<Received<M>> take(std::size_t max_samples = 16);
@@ -91,16 +86,15 @@ class Reader {
   /// writer is matched (any more); "" when it has none.
   std::optional<std::string> matchedWriterUserData(std::uint64_t publication_handle) const;
 
-  Entity handle() const noexcept { return reader_; }
+  Entity handle() const noexcept { return reader_.get(); }
   /// Triggered while any sample is in the reader (attach to a dds::WaitSet).
-  Entity readCondition() const noexcept { return read_condition_; }
+  Entity readCondition() const noexcept { return read_condition_.get(); }
 
  private:
   Reader() = default;
-  void release() noexcept;
-  Entity topic_ = 0;
-  Entity reader_ = 0;
-  Entity read_condition_ = 0;
+  OwnedEntity topic_;  // destroyed last: after its reader
+  OwnedEntity reader_;
+  OwnedEntity read_condition_;
 };
 
 /// A typed writer. M as for Reader.
@@ -110,12 +104,6 @@ class Writer {
   /// @return Internal naming the DDS call that failed.
   static common::Result<Writer> create(const dds::Participant& participant,
                                        const EndpointSpec& spec);
-
-  Writer(Writer&& other) noexcept;
-  Writer& operator=(Writer&& other) noexcept;
-  Writer(const Writer&) = delete;
-  Writer& operator=(const Writer&) = delete;
-  ~Writer();
 
   /// Converts and writes. @return Ok; InvalidRequest when a string holds a NUL byte;
   /// Timeout when a RELIABLE write blocked longer than 1 s; Internal for other DDS errors.
@@ -129,13 +117,12 @@ class Writer {
   /// (`pubiid`) and what peers see as publication_handle.
   std::uint64_t instanceHandle() const;
 
-  Entity handle() const noexcept { return writer_; }
+  Entity handle() const noexcept { return writer_.get(); }
 
  private:
   Writer() = default;
-  void release() noexcept;
-  Entity topic_ = 0;
-  Entity writer_ = 0;
+  OwnedEntity topic_;  // destroyed last: after its writer
+  OwnedEntity writer_;
 };
 
 /// The participant's GUID (16 bytes), e.g. for makeServiceId().
