@@ -24,7 +24,7 @@ void printStatusHelp(std::ostream& out) {
          "load (queued + running jobs per worker), requests and the maps it holds. Once one\n"
          "server answers, it waits until every server seen takes requests and no new one\n"
          "has appeared for 0.5 s (at most 3 s).\n"
-         "  --json       one JSON object: the first ready server's fields (as before) and\n"
+         "  --json       one JSON object: the first ready server's fields (by id; as before) and\n"
          "               \"servers\": one object per server, with its maps\n"
          "  --timeout S  seconds to wait for a server (default 10)\n"
          "\n"
@@ -168,7 +168,16 @@ int runStatus(const GlobalOptions& global, const std::vector<std::string>& argv)
     return kExitUnavailable;
   }
   const auto servers = allServers(*client, Clock::now() + timeout);
-  const client::ServerInfo& s = status.value();
+  // The top-level fields: the first ready server by id (servers() is sorted), so the output
+  // does not depend on whose status arrived first; the one that answered if none is ready.
+  const client::ServerInfo* first = &status.value();
+  for (const auto& x : servers) {
+    if (x.ready) {
+      first = &x;
+      break;
+    }
+  }
+  const client::ServerInfo& s = *first;
   if (json) {
     std::cout << "{" << jsonFields(s) << ",\"servers\":[";
     for (std::size_t i = 0; i < servers.size(); ++i) {
