@@ -79,7 +79,7 @@ constexpr std::intptr_t kRegistry = 4;
 // Versions of one map id whose entries the client keeps for checking replies.
 constexpr std::size_t kVersionsKept = 4;
 // Upload tries when a server already holds the version with other content.
-constexpr int kUploadTries = 4;
+constexpr int kUploadTries = 6;
 
 }  // namespace
 
@@ -889,7 +889,11 @@ Result<std::uint32_t> Client::uploadMap(const common::Map& map, std::chrono::mil
     auto u = m.uploaded.find(map.name);
     if (u != m.uploaded.end()) version = std::max(version, u->second);
   }
-  std::mt19937 jitter(static_cast<std::uint32_t>(m.next_seq.load()));
+  // Seeded per client and call: racing uploaders (maybe in one process) back off differently.
+  std::uint32_t who = 2166136261u;  // FNV-1a of the client id (its GUID: prefix per participant)
+  for (std::uint8_t b : m.id) who = (who ^ b) * 16777619u;
+  std::seed_seq seed{who, static_cast<std::uint32_t>(Clock::now().time_since_epoch().count())};
+  std::mt19937 jitter(seed);
   Status last;
   for (int attempt = 0; attempt < kUploadTries; ++attempt) {
     if (version == UINT32_MAX) {
@@ -912,25 +916,34 @@ Result<std::uint32_t> Client::uploadMap(const common::Map& map, std::chrono::mil
       m.acks.erase(msg.seq);
       return s;
     }
-    // Wait for an ack from every target that is still usable (at least one ack).
+    // Wait for an ack from every target, or until one of them is lost (then the upload is
+    // not acknowledged: that server may hold it or not, and may hold another content under
+    // this version; see docs/multi-server.md "Racing uploads").
     std::unique_lock lock(m.mutex);
+    std::string lost;
     auto complete = [&] {
       if (m.stopping) return true;
       const auto& got = m.acks[msg.seq];
       std::set<std::string> from;
       for (const auto& a : got) from.insert(a.server_id);
+      bool all = true;
       for (const auto& t : targets) {
-        if (m.usable.count(t) && !from.count(t)) return false;
+        if (from.count(t)) continue;
+        if (!m.usable.count(t)) {
+          lost = t;
+          return true;
+        }
+        all = false;
       }
-      return !got.empty();
+      return all;
     };
     m.changed.wait_until(lock, deadline, complete);
-    const bool all = complete();
+    const bool all = complete() && lost.empty();
     std::vector<dds::MapUploadAckMsg> got = std::move(m.acks[msg.seq]);
     m.acks.erase(msg.seq);
     lock.unlock();
     if (m.stopping) return Status(StatusCode::Cancelled, "client destroyed");
-    if (got.empty()) {
+    if (got.empty() && lost.empty()) {
       return Status(StatusCode::Timeout, "no upload acknowledgement within " + ms(timeout));
     }
     bool mismatch = false;
@@ -953,6 +966,13 @@ Result<std::uint32_t> Client::uploadMap(const common::Map& map, std::chrono::mil
       agreed = a.version;
     }
     if (refused) return *refused;
+    if (!mismatch && !lost.empty()) {
+      return Status(StatusCode::ShuttingDown,
+                    "upload of map '" + map.name + "' v" + std::to_string(version) +
+                        " not acknowledged: server '" + lost +
+                        "' was lost before acknowledging it (the others may hold it; upload "
+                        "again)");
+    }
     if (!mismatch && agree && all) {
       std::lock_guard ulock(m.mutex);
       m.uploaded[map.name] = agreed;
@@ -974,7 +994,8 @@ Result<std::uint32_t> Client::uploadMap(const common::Map& map, std::chrono::mil
     // A server holds this version already (another uploader was first): next number.
     version = std::max(version, newest);
     if (Clock::now() >= deadline) break;
-    std::this_thread::sleep_for(std::chrono::milliseconds(1 + jitter() % 20));
+    // Racing uploaders retry at different moments, more spread out with every try.
+    std::this_thread::sleep_for(std::chrono::milliseconds((1 + jitter() % 20) * (attempt + 1)));
   }
   return last ? Status(StatusCode::MapVersionMismatch,
                        "upload of map '" + map.name + "' kept meeting newer versions (" +

@@ -32,6 +32,7 @@ TopicQos topicQos(TopicKind kind) noexcept {
     case TopicKind::MapRegistry:
       q.durability = Durability::TransientLocal;
       q.depth = 1;
+      q.reader_depth = 64;
       q.liveliness_lease_ms = 1000;
       break;
     case TopicKind::MapAck:
@@ -75,7 +76,9 @@ void fillCommon(const TopicQos& q, dds_qos_t* qos) {
 }  // namespace
 
 void fillReaderQos(TopicKind kind, dds_qos_t* qos) {
-  fillCommon(topicQos(kind), qos);
+  TopicQos q = topicQos(kind);
+  if (!q.keep_all && q.reader_depth > q.depth) q.depth = q.reader_depth;
+  fillCommon(q, qos);
 }
 
 void fillWriterQos(TopicKind kind, dds_qos_t* qos) {

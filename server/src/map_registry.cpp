@@ -131,6 +131,37 @@ common::Result<MapVersion> MapRegistry::store(std::string id, Held held, std::ui
   return MapVersion{id, version, std::move(held.map), std::move(held.grid), held.bytes};
 }
 
+common::Result<MapVersion> MapRegistry::replace(common::Map map, std::uint32_t version) {
+  if (Status s = common::validateMapId(map.name, "name", StatusCode::InvalidMap); !s) return s;
+  if (map.circles.size() > max_circles_) {
+    return Status{StatusCode::RequestTooLarge, "circles: at most " + std::to_string(max_circles_) +
+                                                   " allowed (got " +
+                                                   std::to_string(map.circles.size()) + ")"};
+  }
+  std::string id = map.name;
+  const std::size_t given = map.circles.capacity() * sizeof(common::Circle) + map.name.capacity();
+  const AllocationMeter meter;
+  auto prepared = common::PreparedMap::build(std::move(map));
+  if (!prepared) return prepared.status();
+  const std::size_t bytes = given + meter.retained();
+  std::lock_guard lock(mutex_);
+  auto it = maps_.find(id);
+  if (it == maps_.end() || it->second.count(version) == 0) {
+    return Status{StatusCode::MapVersionMismatch,
+                  "version: " + std::to_string(version) + " of \"" + id + "\" is not held"};
+  }
+  Held& old = it->second.at(version);
+  const std::uint64_t after = held_bytes_ - old.bytes + bytes;
+  if (max_bytes_ > 0 && after > max_bytes_) {
+    return Status{StatusCode::MapMemoryFull, "map memory: the replacing content needs " +
+                                                 mib(bytes) + " prepared, over the budget of " +
+                                                 mib(max_bytes_) + " (max_map_memory_mib)"};
+  }
+  held_bytes_ = after;
+  old = Held{prepared.value(), nullptr, bytes};
+  return MapVersion{id, version, prepared.value(), nullptr, bytes};
+}
+
 common::Result<MapVersion> MapRegistry::find(const std::string& id, std::uint32_t version) const {
   std::lock_guard lock(mutex_);
   auto it = maps_.find(id);

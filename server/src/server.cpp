@@ -123,7 +123,8 @@ struct Server::Impl {
 
   std::atomic<int> stop_requests{0};
   std::atomic<std::uint64_t> served{0}, failed{0}, rejected{0}, dropped{0}, duplicates{0}, busy{0};
-  std::uint64_t not_mine = 0;  // requests addressed to another server (intake thread only)
+  std::uint64_t not_mine = 0;   // requests addressed to another server (intake thread only)
+  std::uint64_t converged = 0;  // versions replaced by another server's content (racing uploads)
   // mapDigest of the newest version of each id, as the status lists it (intake thread).
   std::map<std::string, std::pair<const common::PreparedMap*, std::uint64_t>> digests;
   std::set<std::pair<std::string, std::uint32_t>> conflicts_logged;
@@ -391,27 +392,39 @@ struct Server::Impl {
   }
 
   /// Maps other servers hold (registry topic): a version newer than ours is taken, so a
-  /// server that started late, or missed an upload, converges; the same version with other
-  /// content is a conflict (two uploaders at once): logged once, ours kept.
+  /// server that started late, or missed an upload, converges. The same version with other
+  /// content comes from racing uploads (two uploaders named one version and the servers took
+  /// different ones first): the content with the smaller mapDigest wins on every server
+  /// (docs/multi-server.md "Racing uploads"). No uploader had that version acknowledged: its
+  /// client requires the same version acked by every server, and one of them held the other
+  /// content.
   void takePeerEntries() {
     for (auto& in : peer_entries.take(8)) {
       // A grid map's circles are only its cover: each server converts its own grids
       // (map folder, ROS 2 map topic), it is not taken from another server.
-      if (!in.status || in.msg.grid_cover) continue;
+      if (!in.status || !in.valid_data || in.msg.grid_cover) continue;
       const std::string id = in.msg.map.name;
       const std::uint32_t version = in.msg.version;
-      auto held = registry.find(id, 0);
-      if (held && held.value().version > version) continue;
-      if (held && held.value().version == version) {
-        if (mapDigest(held.value().map->map()) != mapDigest(in.msg.map) &&
-            conflicts_logged.emplace(id, version).second) {
-          log->warn(
-              "map '{}' v{}: another server holds other content under this version "
-              "(conflicting uploads); this server keeps its own",
-              id, version);
+      if (auto same = registry.find(id, version); same) {
+        if (same.value().grid) continue;  // this server's own grid conversion
+        const std::uint64_t own = mapDigest(same.value().map->map());
+        const std::uint64_t peer = mapDigest(in.msg.map);
+        if (peer == own) continue;
+        if (peer > own) {
+          if (conflicts_logged.emplace(id, version).second) {
+            log->warn(
+                "map '{}' v{}: another server holds other content under this version (racing "
+                "uploads, digest {}); ours ({}) is the smaller digest and stays, it converges "
+                "to ours",
+                id, version, digestHex(peer), digestHex(own));
+          }
+          continue;
         }
+        convergeTo(std::move(in.msg.map), version, own, peer);
         continue;
       }
+      auto held = registry.find(id, 0);
+      if (held && held.value().version > version) continue;
       const auto t0 = Clock::now();
       auto added = acceptMap(std::move(in.msg.map), version);
       if (!added) {
@@ -425,6 +438,47 @@ struct Server::Impl {
                 id, version, store ? ", written to the store" : "", msSince(t0));
       publishEntries(added.value().id);
     }
+  }
+
+  /// Replaces the content of a held version by another server's (the smaller digest):
+  /// written to the map store first (replacing the file), then held; the registry entry is
+  /// rewritten. On a failure the old content stays (and the store file is restored).
+  void convergeTo(common::Map map, std::uint32_t version, std::uint64_t own, std::uint64_t peer) {
+    const std::string id = map.name;
+    auto old = registry.find(id, version);
+    if (!old) return;
+    const auto t0 = Clock::now();
+    if (store) {
+      if (Status st = store->put(map, version); !st) {
+        errors.error("map '" + id + "' v" + std::to_string(version) +
+                     ": cannot converge to another server's content: " + st.toString());
+        return;
+      }
+    }
+    auto replaced = registry.replace(std::move(map), version);
+    if (!replaced) {
+      errors.error(
+          "map '" + id + "' v" + std::to_string(version) +
+          ": cannot converge to another server's content: " + replaced.status().toString());
+      if (store) {
+        common::Map back = old.value().map->map();
+        back.name = id;
+        if (Status st = store->put(back, version); !st) errors.error("map store: " + st.toString());
+      }
+      return;
+    }
+    ++converged;
+    log->warn(
+        "map '{}' v{}: converged to another server's content (racing uploads gave this version "
+        "two contents; digest {} replaces ours {}: the smaller digest wins){}, in {:.1f} ms",
+        id, version, digestHex(peer), digestHex(own), store ? ", written to the store" : "",
+        msSince(t0));
+    {
+      std::lock_guard<std::mutex> lock(published_mutex);
+      auto it = published.find(id);
+      if (it != published.end()) it->second.erase(version);  // rewritten with the new content
+    }
+    publishEntries(id);
   }
 
   void listMaps(dds::ServerStatusMsg& s) {

@@ -12,16 +12,20 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <future>
 #include <map>
 #include <mutex>
 #include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -31,6 +35,7 @@
 #include "hppm/common/path_validator.hpp"
 #include "hppm/common/planner.hpp"
 #include "hppm/dds/entities.hpp"
+#include "hppm/server/map_store.hpp"
 #include "server_process.hpp"
 
 using namespace std::chrono_literals;
@@ -712,4 +717,177 @@ TEST(MultiServer, BusyIsFailedOverToAnotherServer) {
   }
   EXPECT_EQ(small.stop(), 0) << small.log();
   EXPECT_EQ(big.stop(), 0) << big.log();
+}
+
+namespace {
+
+// One server's map store as it is on disk: (map id, version) -> content digest (16 hex), from
+// each file's header line ("hppm-map-store/1 version=<v> digest=<hex> ..."). Ids of the test
+// use only [A-Za-z0-9-], which the store's file names keep as they are.
+std::map<std::pair<std::string, std::uint32_t>, std::string> storeDigests(
+    const std::filesystem::path& dir) {
+  std::map<std::pair<std::string, std::uint32_t>, std::string> out;
+  std::error_code ec;
+  for (const auto& f : std::filesystem::directory_iterator(dir, ec)) {
+    const std::string name = f.path().filename().string();
+    const std::string suffix = ".hppm-map";
+    if (name.empty() || name[0] == '.' || name.size() <= suffix.size() ||
+        name.compare(name.size() - suffix.size(), suffix.size(), suffix) != 0) {
+      continue;  // temporary files of a write in progress
+    }
+    const std::size_t dot_v = name.rfind(".v", name.size() - suffix.size());
+    if (dot_v == std::string::npos) continue;
+    std::ifstream in(f.path());
+    std::string header;
+    if (!std::getline(in, header)) continue;
+    const std::size_t v = header.find(" version=");
+    const std::size_t d = header.find(" digest=");
+    if (v == std::string::npos || d == std::string::npos) continue;
+    const auto version =
+        static_cast<std::uint32_t>(std::strtoul(header.c_str() + v + 9, nullptr, 10));
+    out[{name.substr(0, dot_v), version}] = header.substr(d + 8, 16);
+  }
+  return out;
+}
+
+}  // namespace
+
+// Upload agreement under races (docs/multi-server.md "Racing uploads"): three uploaders send
+// different content under one map id at the same instant to three servers, one id per round
+// (HPPM_DIST_RACE_ROUNDS, default 8). Whatever order the uploads reach each server in:
+//  - every upload acknowledged to its caller is held by every server under the acknowledged
+//    version with exactly its content (nothing acknowledged is lost), and
+//  - the servers converge: every version number of every id has the same content on every
+//    server (read from each server's map store on disk).
+// Without the convergence rule, a round in which two servers took different uploads first
+// leaves that version with two contents for good.
+TEST(MultiServer, RacingUploadsConvergeAndKeepEveryAcknowledgedUpload) {
+  const std::uint32_t domain = 73;
+  const std::size_t rounds = envOr("HPPM_DIST_RACE_ROUNDS", 8);
+  constexpr int kServers = 3;
+  constexpr int kUploaders = 3;
+  const std::filesystem::path base =
+      std::filesystem::path(HPPM_SYSTEST_LOG_DIR) / ("upload-race-" + std::to_string(::getpid()));
+  std::filesystem::remove_all(base);
+  std::filesystem::create_directories(base);
+  const std::filesystem::path cfg = base / "hppmd.json";
+  std::ofstream(cfg) << R"({"map_versions_kept": 64, "status_period_ms": 100})";
+  std::vector<std::unique_ptr<hppm::test::ServerProcess>> servers;
+  for (int i = 1; i <= kServers; ++i) {
+    auto o = serverOptions(domain, "r" + std::to_string(i),
+                           {"--map-store", (base / ("store-" + std::to_string(i))).string()});
+    o.config = cfg.string();
+    servers.push_back(std::make_unique<hppm::test::ServerProcess>(o));
+    ASSERT_TRUE(servers.back()->start()) << servers.back()->error();
+  }
+  std::vector<Client> uploaders;
+  for (int u = 0; u < kUploaders; ++u) {
+    uploaders.push_back(makeClient(domain));
+    ASSERT_TRUE(eventually(
+        [&] {
+          std::size_t ready = 0;
+          for (const auto& s : uploaders.back().servers()) ready += s.ready ? 1 : 0;
+          return ready == kServers;
+        },
+        20s));
+  }
+  const auto base_map = loadMap("paper-200-s1");
+  struct Acked {
+    std::string id;
+    std::uint32_t version;
+    std::string digest;
+  };
+  std::vector<Acked> acked;
+  std::size_t refused = 0;
+  for (std::size_t k = 0; k < rounds; ++k) {
+    const std::string id = "race-" + std::to_string(k);
+    std::vector<hppm::common::Map> content(kUploaders, base_map);
+    for (int u = 0; u < kUploaders; ++u) {
+      content[u].name = id;
+      content[u].circles.erase(content[u].circles.begin() + static_cast<long>(k * kUploaders + u));
+    }
+    std::promise<void> go;
+    std::shared_future<void> start = go.get_future().share();
+    std::vector<std::future<hppm::common::Result<std::uint32_t>>> results;
+    for (int u = 0; u < kUploaders; ++u) {
+      results.push_back(std::async(std::launch::async, [&, u] {
+        start.wait();
+        return uploaders[u].uploadMap(content[u], 30s);
+      }));
+    }
+    go.set_value();
+    for (int u = 0; u < kUploaders; ++u) {
+      auto r = results[u].get();
+      if (r) {
+        acked.push_back(
+            {id, r.value(), hppm::server::digestHex(hppm::server::mapDigest(content[u]))});
+      } else {
+        ++refused;
+        EXPECT_EQ(r.status().code(), StatusCode::MapVersionMismatch) << r.status().toString();
+      }
+    }
+  }
+  // Convergence: every (id, version) any server stores, stored by all with one digest.
+  std::vector<std::map<std::pair<std::string, std::uint32_t>, std::string>> held(kServers);
+  std::size_t split = 0;
+  std::string split_text;  // the last split (id, version) and its contents
+  const bool converged = eventually(
+      [&] {
+        for (int i = 0; i < kServers; ++i) {
+          held[i] = storeDigests(base / ("store-" + std::to_string(i + 1)));
+        }
+        split = 0;
+        split_text.clear();
+        std::set<std::pair<std::string, std::uint32_t>> keys;
+        for (const auto& h : held) {
+          for (const auto& [key, d] : h) keys.insert(key);
+        }
+        for (const auto& key : keys) {
+          std::set<std::string> digests;
+          for (const auto& h : held) {
+            auto it = h.find(key);
+            digests.insert(it == h.end() ? "missing" : it->second);
+          }
+          if (digests.size() > 1) {
+            ++split;
+            split_text = key.first + " v" + std::to_string(key.second) + ":";
+            for (const auto& d : digests) split_text += " " + d;
+          }
+        }
+        return split == 0;
+      },
+      20s);
+  std::size_t converged_lines = 0;
+  for (const auto& s : servers) converged_lines += countLines(s->log(), "converged to");
+  std::printf(
+      "MultiServer: %zu rounds of %d racing uploaders over %d servers: %zu acknowledged, %zu "
+      "refused after their tries; %zu version conversions logged; %zu versions split at the "
+      "end\n",
+      rounds, kUploaders, kServers, acked.size(), refused, converged_lines, split);
+  EXPECT_TRUE(converged) << split
+                         << " (id, version) pairs hold different content on different servers, "
+                            "e.g. "
+                         << split_text;
+  if (!converged) {
+    const std::string id = split_text.substr(0, split_text.find(' '));
+    for (std::size_t i = 0; i < servers.size(); ++i) {
+      std::istringstream log(servers[i]->log());
+      for (std::string line; std::getline(log, line);) {
+        if (line.find("'" + id + "'") != std::string::npos)
+          std::printf("r%zu: %s\n", i + 1, line.c_str());
+      }
+    }
+  }
+  EXPECT_GE(acked.size(), rounds) << "every round should acknowledge at least one upload";
+  for (const auto& a : acked) {
+    for (int i = 0; i < kServers; ++i) {
+      auto it = held[i].find({a.id, a.version});
+      ASSERT_NE(it, held[i].end())
+          << "acknowledged " << a.id << " v" << a.version << " missing on r" << i + 1;
+      EXPECT_EQ(it->second, a.digest) << "acknowledged " << a.id << " v" << a.version
+                                      << " lost on r" << i + 1 << ": other content there";
+    }
+  }
+  for (auto& s : servers) EXPECT_EQ(s->stop(), 0) << s->log();
+  std::filesystem::remove_all(base);
 }

@@ -15,6 +15,6 @@ add_dependencies(test_cli_remote hppm_cli)
 # DDS Security. Domain ids 60-79 (50-59: tests/unit/client).
 hppm_add_system_test(NAME test_system_dist
   SOURCES test_dist_persistence.cpp test_dist_servers.cpp test_dist_security.cpp
-  LIBS hppm::client hppm::dds hppm::common nlohmann_json::nlohmann_json)
+  LIBS hppm::client hppm::server hppm::dds hppm::common nlohmann_json::nlohmann_json)
 target_compile_definitions(test_system_dist PRIVATE HPPM_CLI_PATH="$<TARGET_FILE:hppm_cli>")
 add_dependencies(test_system_dist hppm_cli)

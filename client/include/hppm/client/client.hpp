@@ -183,14 +183,17 @@ class Client {
   /// Of those, the ones resent because their server answered busy (its queue was full).
   std::uint64_t busyResentRequests() const;
 
-  /// Uploads (or replaces) a map; map.name is its id. Blocks until every server that was
-  /// ready when it was sent has acknowledged it (a server lost meanwhile is not waited for).
-  /// The version is the newest any server lists + 1, named by the client so that every
-  /// server stores it under the same number; when a server already holds that version with
-  /// other content (a concurrent upload), the upload is retried with the next number (at
-  /// most 4 tries). @return the version the servers now hold, or a server's rejection
-  /// (InvalidMap, RequestTooLarge, MapVersionMismatch after the tries), or Timeout. An id that
-  /// breaks common::validateMapId is refused as the server would (InvalidMap / RequestTooLarge)
+  /// Uploads (or replaces) a map; map.name is its id. Returns a version only when every
+  /// server that was ready when it was sent acknowledged that same version (docs/
+  /// multi-server.md "Racing uploads": servers that took different content under one
+  /// version converge on one of them, which no uploader was told). The version is the newest
+  /// any server lists + 1, named by the client so that every server stores it under the same
+  /// number; when a server already holds that version with other content (a concurrent
+  /// upload), the upload is retried with the next number (at most 6 tries, random back-off).
+  /// @return the version the servers now hold, or a server's rejection (InvalidMap,
+  /// RequestTooLarge, MapVersionMismatch after the tries), ShuttingDown when one of those
+  /// servers was lost before acknowledging (upload again), or Timeout. An id that breaks
+  /// common::validateMapId is refused as the server would (InvalidMap / RequestTooLarge)
   /// without waiting for one.
   common::Result<std::uint32_t> uploadMap(const common::Map& map);
   common::Result<std::uint32_t> uploadMap(const common::Map& map,

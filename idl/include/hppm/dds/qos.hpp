@@ -5,9 +5,12 @@
 ///
 /// Topic: type, direction; reliability, durability, history; key and notes.
 /// - hppm/map_upload: MapUpload, client -> server; RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 1;
-///   key map_id: a late/restarted server still sees the uploads.
-/// - hppm/map_registry: MapEntry, server -> all; RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 1;
-///   key map_id+version (one instance per held version, disposed when evicted); liveliness 1 s.
+///   key map_id+client_id: a late/restarted server still sees each uploader's last upload, and
+///   two uploaders of one map id are two instances (neither overwrites the other unseen).
+/// - hppm/map_registry: MapEntry, server -> all; RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 1
+///   (readers KEEP_LAST 64: one sample per server of the same (map id, version) until taken;
+///   with 1, racing servers' different contents overwrote each other unseen); key
+///   map_id+version (one instance per held version, disposed when evicted); liveliness 1 s.
 /// - hppm/map_ack: MapUploadAck, server -> client; RELIABLE, VOLATILE, KEEP_LAST 8;
 ///   key client_id+seq; unregistered after write; liveliness 1 s.
 /// - hppm/plan_request: PlanRequest, client -> server; RELIABLE, VOLATILE, KEEP_ALL;
@@ -52,6 +55,10 @@ struct TopicQos {
   Durability durability = Durability::Volatile;
   bool keep_all = false;   ///< KEEP_ALL history, else KEEP_LAST(depth)
   std::int32_t depth = 1;  ///< KEEP_LAST depth
+  /// Readers' KEEP_LAST depth when larger than `depth` (0 = `depth`): an instance written by
+  /// several writers (every server writes each (map id, version) it holds) keeps one sample
+  /// per writer until it is taken, instead of the last writer's only.
+  std::int32_t reader_depth = 0;
   std::int64_t liveliness_lease_ms =
       0;  ///< AUTOMATIC liveliness lease on writers; 0 = default (infinite)
   bool unregister_after_write = false;  ///< request/reply topics: one instance per message

@@ -63,6 +63,14 @@ class MapRegistry {
   common::Result<MapVersion> addGrid(std::shared_ptr<const common::GridMap> grid,
                                      std::uint32_t version = 0, std::size_t bytes = 0);
 
+  /// Replaces the content of the held version (`map.name`, `version`) by `map` (several
+  /// servers converging on one content per version, docs/multi-server.md). Validation,
+  /// limits and the byte budget (counting the replaced content as freed) as add(); requests
+  /// already running keep the old content through their shared_ptr.
+  /// @return the new version, MapVersionMismatch when that version is not held, or add()'s
+  /// refusals (nothing held changes then).
+  common::Result<MapVersion> replace(common::Map map, std::uint32_t version);
+
   /// Looks a map up. `version` 0 = the newest held.
   /// @return UnknownMap when the id is not held, MapVersionMismatch when the id is held but
   /// not in that version (the message lists the held versions).
