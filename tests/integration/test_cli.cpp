@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "cli_run.hpp"
 #include "hppm/common/map_io.hpp"
 
 namespace {
@@ -21,50 +22,11 @@ using Json = nlohmann::json;
 
 const std::string kMaps = std::string(HPPM_TEST_DATA_DIR) + "/maps/";
 
-struct CliRun {
-  int code = -1;
-  std::string out;
-  std::string err;
-};
+using hppm::test::CliRun;
+using hppm::test::readAll;
 
-std::string readAll(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-std::string quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += (c == '\'') ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-
-/// Runs `hppm ARGS...` through the shell with stderr captured to a file.
 CliRun hppm(const std::vector<std::string>& args) {
-  // ctest runs every test case in its own process, in parallel: the pid keeps the names apart.
-  static int counter = 0;
-  const std::string err_file = ::testing::TempDir() + "hppm_stderr_" + std::to_string(::getpid()) +
-                               "_" + std::to_string(++counter);
-  std::string cmd = quote(HPPM_CLI_PATH);
-  // Appended piecewise: GCC 12 warns falsely (-Wrestrict) on "literal" + std::string&&.
-  for (const auto& a : args) {
-    cmd += ' ';
-    cmd += quote(a);
-  }
-  cmd += " 2>";
-  cmd += quote(err_file);
-  CliRun run;
-  FILE* pipe = popen(cmd.c_str(), "r");
-  if (!pipe) return run;
-  char buf[4096];
-  std::size_t n;
-  while ((n = fread(buf, 1, sizeof buf, pipe)) > 0) run.out.append(buf, n);
-  const int status = pclose(pipe);
-  run.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  run.err = readAll(err_file);
-  std::remove(err_file.c_str());
-  return run;
+  return hppm::test::runHppm(args);
 }
 
 std::vector<std::string> lines(const std::string& text) {

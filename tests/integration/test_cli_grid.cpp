@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "cli_run.hpp"
 #include "hppm/common/grid_check.hpp"
 #include "hppm/common/grid_import.hpp"
 #include "hppm/common/map_io.hpp"
@@ -24,53 +25,15 @@ using Json = nlohmann::json;
 
 const std::string kReal = std::string(HPPM_TEST_DATA_DIR) + "/maps/real/";
 
-struct CliRun {
-  int code = -1;
-  std::string out;
-  std::string err;
-};
-
-std::string readAll(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-std::string quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += (c == '\'') ? std::string("'\\''") : std::string(1, c);
-  q += '\'';
-  return q;
-}
+using hppm::test::CliRun;
+using hppm::test::readAll;
 
 std::string temp(const std::string& name) {
   return ::testing::TempDir() + "hppm_grid_" + std::to_string(::getpid()) + "_" + name;
 }
 
-/// Runs `hppm ARGS...` through the shell with stderr captured to a file (the pid keeps
-/// parallel test processes apart).
 CliRun hppm(const std::vector<std::string>& args) {
-  static int counter = 0;
-  const std::string err_file = temp("stderr_" + std::to_string(++counter));
-  std::string cmd = quote(HPPM_CLI_PATH);
-  for (const auto& a : args) {
-    cmd += ' ';
-    cmd += quote(a);
-  }
-  cmd += " 2>";
-  cmd += quote(err_file);
-  CliRun run;
-  FILE* pipe = popen(cmd.c_str(), "r");
-  if (!pipe) return run;
-  char buf[4096];
-  std::size_t n;
-  while ((n = fread(buf, 1, sizeof buf, pipe)) > 0) run.out.append(buf, n);
-  const int status = pclose(pipe);
-  run.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  run.err = readAll(err_file);
-  std::remove(err_file.c_str());
-  return run;
+  return hppm::test::runHppm(args);
 }
 
 /// Runs `hppm ARGS...` on a pseudo-terminal (stdout and stderr both on it) with

@@ -11,7 +11,8 @@ function(hppm_add_system_test)
   add_executable(${T_NAME} ${T_SOURCES})
   target_link_libraries(${T_NAME} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main
                                           Threads::Threads hppm_warnings)
-  target_include_directories(${T_NAME} PRIVATE ${CMAKE_CURRENT_FUNCTION_LIST_DIR})
+  target_include_directories(${T_NAME} PRIVATE ${CMAKE_CURRENT_FUNCTION_LIST_DIR}
+                                                ${PROJECT_SOURCE_DIR}/tests/support)
   target_compile_definitions(${T_NAME} PRIVATE
     HPPMD_PATH="$<TARGET_FILE:hppmd>"
     HPPM_LOOPBACK_PROFILE="${HPPM_LOOPBACK_PROFILE}"

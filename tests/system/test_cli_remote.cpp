@@ -1,12 +1,11 @@
 // `hppm status | maps | plan` through the real hppmd (domains 150-159, loopback profile).
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
-#include <cstdio>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include "cli_run.hpp"
 #include "hppm/common/map_io.hpp"
 #include "server_process.hpp"
 
@@ -14,22 +13,10 @@ namespace {
 
 const std::string kMaps = std::string(HPPM_TEST_DATA_DIR) + "/maps/";
 
-struct CliRun {
-  int exit_code = -1;
-  std::string out;  // stdout (stderr goes to the test log)
-};
+using hppm::test::CliRun;
 
 CliRun runCli(const std::string& args) {
-  CliRun r;
-  const std::string cmd = std::string(HPPM_CLI_PATH) + " " + args;
-  FILE* p = ::popen(cmd.c_str(), "r");
-  if (p == nullptr) return r;
-  char buf[4096];
-  std::size_t n = 0;
-  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
-  const int st = ::pclose(p);
-  r.exit_code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
+  return hppm::test::runShell(std::string(HPPM_CLI_PATH) + " " + args);
 }
 
 std::vector<std::string> lines(const std::string& text) {
@@ -57,32 +44,32 @@ TEST(CliRemote, UploadListShowAndPlanIdenticalToLocal) {
   ASSERT_TRUE(server.start()) << server.error();
   const std::string d = "--domain 150 ";
 
-  EXPECT_EQ(runCli(d + "status").exit_code, 0);
+  EXPECT_EQ(runCli(d + "status").code, 0);
   const CliRun up = runCli(d + "maps upload " + kMaps + "paper-2000-s1.map.json");
-  ASSERT_EQ(up.exit_code, 0) << up.out;
+  ASSERT_EQ(up.code, 0) << up.out;
   EXPECT_NE(up.out.find("paper-2000-s1"), std::string::npos) << up.out;
 
   const CliRun list = runCli(d + "maps list");
-  ASSERT_EQ(list.exit_code, 0);
+  ASSERT_EQ(list.code, 0);
   ASSERT_EQ(lines(list.out).size(), 1u) << list.out;
   EXPECT_EQ(lines(list.out)[0].rfind("paper-2000-s1 ", 0), 0u) << list.out;
 
   // `maps show` prints a map-v1 document equal to the uploaded file's map.
   const CliRun show = runCli(d + "maps show paper-2000-s1");
-  ASSERT_EQ(show.exit_code, 0);
+  ASSERT_EQ(show.code, 0);
   auto shown = hppm::common::parseMap(show.out);
   ASSERT_TRUE(shown.isOk()) << shown.status().toString();
   auto file = hppm::common::loadMapFile(kMaps + "paper-2000-s1.map.json");
   ASSERT_TRUE(file.isOk());
   EXPECT_EQ(hppm::common::serializeMap(shown.value()), hppm::common::serializeMap(file.value()));
-  EXPECT_EQ(runCli(d + "maps show no-such-map").exit_code, 3);
+  EXPECT_EQ(runCli(d + "maps show no-such-map").code, 3);
 
   // The contract: same queries through the server and --local give identical paths.
   const std::string queries = kMaps + "paper-2000-s1.queries.json";
   const CliRun remote = runCli(d + "plan --map paper-2000-s1 --queries " + queries + " --json");
   const CliRun local = runCli("plan --local --map " + kMaps + "paper-2000-s1.map.json --queries " +
                               queries + " --json");
-  EXPECT_EQ(remote.exit_code, local.exit_code);
+  EXPECT_EQ(remote.code, local.code);
   const auto r = lines(remote.out);
   const auto l = lines(local.out);
   auto set = hppm::common::loadQueriesFile(queries);
@@ -110,7 +97,7 @@ TEST(CliRemote, UploadListShowAndPlanIdenticalToLocal) {
   std::snprintf(pts, sizeof pts, "--start %.17g,%.17g --goal %.17g,%.17g", q0.start.x, q0.start.y,
                 q0.goal.x, q0.goal.y);
   const CliRun one = runCli(d + "plan --map paper-2000-s1 " + pts + " --svg " + svg);
-  EXPECT_EQ(one.exit_code, 0) << one.out;
+  EXPECT_EQ(one.code, 0) << one.out;
   EXPECT_NE(one.out.find("query 0: ok"), std::string::npos) << one.out;
   EXPECT_EQ(std::fopen(svg.c_str(), "r") != nullptr, true);
   EXPECT_EQ(server.stop(), 0) << server.log();
@@ -118,10 +105,10 @@ TEST(CliRemote, UploadListShowAndPlanIdenticalToLocal) {
 
 TEST(CliRemote, ExitCodesWithoutServerAndOnBadInput) {
   // Nobody serves domain 151.
-  EXPECT_EQ(runCli("--domain 151 status --timeout 0.3").exit_code, 5);
-  EXPECT_EQ(runCli("--domain 151 maps list --timeout 0.3").exit_code, 5);
-  EXPECT_EQ(runCli("--domain 151 plan --map m --start 0,0 --goal 1,1 --timeout 0.3").exit_code, 5);
-  EXPECT_EQ(runCli("--domain 151 maps upload /nonexistent.map.json --timeout 0.3").exit_code, 3);
-  EXPECT_EQ(runCli("--domain 151 maps frobnicate").exit_code, 2);
-  EXPECT_EQ(runCli("--domain 151 status --timeout -1").exit_code, 2);
+  EXPECT_EQ(runCli("--domain 151 status --timeout 0.3").code, 5);
+  EXPECT_EQ(runCli("--domain 151 maps list --timeout 0.3").code, 5);
+  EXPECT_EQ(runCli("--domain 151 plan --map m --start 0,0 --goal 1,1 --timeout 0.3").code, 5);
+  EXPECT_EQ(runCli("--domain 151 maps upload /nonexistent.map.json --timeout 0.3").code, 3);
+  EXPECT_EQ(runCli("--domain 151 maps frobnicate").code, 2);
+  EXPECT_EQ(runCli("--domain 151 status --timeout -1").code, 2);
 }
