@@ -8,6 +8,21 @@
 #include <cstdlib>
 #include <new>
 
+// ThreadSanitizer's runtime defines the global operator new/delete itself (its own allocator
+// tracks every block), so under TSan (the tsan lane of .ci/sanitizers.sh) they are not
+// replaced: the meter then counts nothing and map versions are accounted as 0 bytes. The
+// tsan lane runs no budget test; every other build, ASan's included, counts.
+#if defined(__SANITIZE_THREAD__)
+#define HPPM_COUNTING_NEW 0
+#elif defined(__has_feature)
+#if __has_feature(thread_sanitizer)
+#define HPPM_COUNTING_NEW 0
+#endif
+#endif
+#ifndef HPPM_COUNTING_NEW
+#define HPPM_COUNTING_NEW 1
+#endif
+
 namespace {
 
 // Constant-initialised: no TLS wrapper, safe from any allocation (also during thread exit).
@@ -63,6 +78,7 @@ std::int64_t threadNetAllocatedBytes() noexcept {
 
 }  // namespace hppm::server
 
+#if HPPM_COUNTING_NEW
 void* operator new(std::size_t size) {
   return allocateOrThrow(size);
 }
@@ -123,3 +139,4 @@ void operator delete(void* p, std::align_val_t, const std::nothrow_t&) noexcept 
 void operator delete[](void* p, std::align_val_t, const std::nothrow_t&) noexcept {
   release(p);
 }
+#endif  // HPPM_COUNTING_NEW

@@ -13,8 +13,12 @@ b=${1:-build-fuzz}
 seconds=${HPPM_FUZZ_SECONDS:-20}
 runs=${HPPM_FUZZ_RUNS:--1}
 harnesses=${HPPM_FUZZ_HARNESSES:-"fuzz_map_json fuzz_query_json fuzz_grid_yaml fuzz_grid_image fuzz_movingai fuzz_dds_cdr"}
-CC=${FUZZ_CC:-clang-14} CXX=${FUZZ_CXX:-clang++-14} cmake -S . -B "$b" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  -DHPPM_BUILD_FUZZ=ON -DHPPM_BUILD_TESTS=OFF -DHPPM_BUILD_BENCH=OFF >/dev/null
+# A build dir already configured with HPPM_BUILD_FUZZ=ON (the asan lane of .ci/sanitizers.sh
+# builds the harnesses together with the tests) is used as it is.
+if ! grep -qs '^HPPM_BUILD_FUZZ:BOOL=ON' "$b/CMakeCache.txt"; then
+  CC=${FUZZ_CC:-clang-14} CXX=${FUZZ_CXX:-clang++-14} cmake -S . -B "$b" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+    -DHPPM_BUILD_FUZZ=ON -DHPPM_BUILD_TESTS=OFF -DHPPM_BUILD_BENCH=OFF >/dev/null
+fi
 # shellcheck disable=SC2086
 cmake --build "$b" -j"$(nproc)" --target $harnesses
 scratch=$(mktemp -d "${TMPDIR:-/tmp}/hppm-fuzz.XXXXXX")

@@ -6,6 +6,8 @@
 #
 #   netns-run bash tests/soak/soak.sh            # loopback only, private network namespace
 #   HPPM_SOAK_MINUTES=10 BUILD_DIR=build HPPM_SOAK_DOMAIN=99 HPPM_SOAK_RESTART_MIN=5 ...
+#   HPPM_SOAK_SERVER_WRAPPER="heaptrack -o /tmp/soak-heap"   runs hppmd under a profiler
+#                                                            (RSS is still hppmd's own)
 #
 # Prints one line per minute (RSS, server generation, operations and CLI exit codes so far)
 # and a summary; exits 1 if the server crashed, a CLI call hung (timeout) or exited with a
@@ -43,13 +45,22 @@ for i in range(16):
 PY
 
 pid=0
+rss_pid=0
 gen=0
 start_server() {
   gen=$((gen + 1))
-  "$hppmd" --domain "$domain" --workers 2 >"$work/hppmd-$gen.log" 2>&1 &
+  # shellcheck disable=SC2086
+  ${HPPM_SOAK_SERVER_WRAPPER:-} "$hppmd" --domain "$domain" --workers 2 >"$work/hppmd-$gen.log" 2>&1 &
   pid=$!
-  for _ in $(seq 300); do
-    grep -q "hppmd ready" "$work/hppmd-$gen.log" 2>/dev/null && return 0
+  rss_pid=$pid
+  for _ in $(seq 600); do
+    if grep -q "hppmd ready" "$work/hppmd-$gen.log" 2>/dev/null; then
+      # Under a wrapper, $pid is the wrapper: sample the process running our hppmd copy.
+      for p in $(pgrep -f -- "$hppmd --domain"); do
+        [[ "$(readlink "/proc/$p/exe")" == "$hppmd" ]] && rss_pid=$p
+      done
+      return 0
+    fi
     sleep 0.1
   done
   echo "soak: hppmd not ready"; exit 1
@@ -60,7 +71,7 @@ stop_server() {
   wait "$pid" || rc=$?
   if ((rc != 0)); then echo "soak: hppmd generation $gen exited $rc"; failed=1; fi
 }
-rss_mib() { awk '/VmRSS/ {printf "%.1f", $2 / 1024}' "/proc/$pid/status" 2>/dev/null || echo 0; }
+rss_mib() { awk '/VmRSS/ {printf "%.1f", $2 / 1024}' "/proc/$rss_pid/status" 2>/dev/null || echo 0; }
 
 declare -A codes=()
 ops=0

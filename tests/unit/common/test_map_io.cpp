@@ -560,7 +560,8 @@ TEST(PathResult, StatusMappingAndMessagePrefix) {
 
   r.status = StatusCode::Failed;
   r.message = std::string("bad utf8 \xff\xfe here");  // never throws on odd bytes
-  EXPECT_NO_THROW(Json::parse(pathResultJson(r)));
+  Json parsed;
+  EXPECT_NO_THROW(parsed = Json::parse(pathResultJson(r)));
 }
 
 TEST(PathResult, ParseErrors) {
