@@ -130,9 +130,48 @@ const LatticeEdges* RoadmapCache::edges(int cells_per_side) const {
   return slots_[static_cast<std::size_t>(k)].edges.get();
 }
 
+bool RoadmapCache::knownApart(int cells_per_side, std::size_t s, std::size_t t) const {
+  const bool power_of_two = cells_per_side > 0 && (cells_per_side & (cells_per_side - 1)) == 0;
+  if (!power_of_two) return false;
+  const int k = std::countr_zero(static_cast<unsigned>(cells_per_side));
+  if (k >= static_cast<int>(slots_.size())) return false;
+  Slot& slot = slots_[static_cast<std::size_t>(k)];
+  std::shared_lock lock(slot.reach_mutex);
+  if (s >= slot.reach.size() || t >= slot.reach.size()) return false;
+  // Only from s's side: the recorded sets are what searches reached FROM a node, and an
+  // edge's two directions are decided separately (they agree up to rounding), so t in a
+  // component that s is not in proves nothing about s -> t.
+  const std::uint32_t ls = slot.reach[s];
+  return ls != 0 && slot.reach[t] != ls;
+}
+
+void RoadmapCache::recordReach(int cells_per_side, const std::vector<std::uint32_t>& cells) const {
+  const bool power_of_two = cells_per_side > 0 && (cells_per_side & (cells_per_side - 1)) == 0;
+  if (!power_of_two || cells.empty()) return;
+  const int k = std::countr_zero(static_cast<unsigned>(cells_per_side));
+  if (k >= static_cast<int>(slots_.size())) return;
+  const auto g = grid(cells_per_side);
+  if (g->cells() > kReachMemoMaxCells) return;
+  Slot& slot = slots_[static_cast<std::size_t>(k)];
+  std::unique_lock lock(slot.reach_mutex);
+  if (slot.reach.empty()) slot.reach.assign(g->cells(), 0u);
+  // Components stay disjoint, so a label names exactly one: a set meeting a recorded one
+  // (the same component found by a concurrent search, or, should rounding make an edge
+  // free in one direction only, an overlapping reach set) is not recorded.
+  for (const std::uint32_t c : cells) {
+    if (slot.reach[c] != 0) return;
+  }
+  const std::uint32_t id = ++slot.reach_count;
+  for (const std::uint32_t c : cells) slot.reach[c] = id;
+}
+
 std::size_t RoadmapCache::heapBytes() const {
   std::size_t bytes = 0;
-  for (const Slot& slot : slots_) {
+  for (Slot& slot : slots_) {
+    {
+      std::shared_lock lock(slot.reach_mutex);
+      bytes += slot.reach.capacity() * sizeof(std::uint32_t);
+    }
     // Read without the once_flag: called after warm() on the building thread, or for
     // statistics where a slot filled concurrently is simply not counted yet.
     if (slot.grid) bytes += sizeof(FreeSpaceGrid) + slot.grid->heapBytes();
@@ -500,13 +539,20 @@ void fit(SearchScratch& s, std::size_t cells) {
 
 std::optional<Polyline> roadmapPath(const FreeSpaceGrid& grid, const CircleIndex& index, Vec2 start,
                                     Vec2 goal, const StopCondition& stop, StatusCode& stop_code,
-                                    const LatticeEdges* edges, double heuristic_weight) {
+                                    const LatticeEdges* edges, double heuristic_weight,
+                                    ReachMemo memo) {
   stop_code = StatusCode::Ok;
   const std::size_t n = grid.cells();
   Lattice lat{grid, index, edges, std::vector<std::uint8_t>(edges != nullptr ? 0 : n, kUnknown)};
   const std::int64_t s = attachCell(lat, start);
   const std::int64_t t = attachCell(lat, goal);
   if (s < 0 || t < 0) return std::nullopt;
+  if (memo.cache != nullptr &&
+      memo.cache->knownApart(memo.cells_per_side, static_cast<std::size_t>(s),
+                             static_cast<std::size_t>(t))) {
+    return std::nullopt;  // an exhausted search from s or t already showed it
+  }
+  std::vector<std::uint32_t> closed_cells;  // with a memo: the component, should it exhaust
   const int nx = grid.nx(), ny = grid.ny();
   const double cw = grid.cellWidth(), ch = grid.cellHeight();
   const Vec2 target = grid.centre(static_cast<int>(t % nx), static_cast<int>(t / nx));
@@ -571,6 +617,7 @@ std::optional<Polyline> roadmapPath(const FreeSpaceGrid& grid, const CircleIndex
     open.pop_back();
     if (isClosed(c)) continue;
     sc.stamp[c] = closed_mark;
+    if (memo.cache != nullptr) closed_cells.push_back(c);
     if (static_cast<std::int64_t>(c) == t) {
       found = true;
       break;
@@ -613,7 +660,11 @@ std::optional<Polyline> roadmapPath(const FreeSpaceGrid& grid, const CircleIndex
       push({ng + heuristic_weight * heuristic(a, b), ng, static_cast<std::uint32_t>(m)});
     }
   }
-  if (!found) return std::nullopt;
+  if (!found) {
+    // Exhausted (not stopped): closed_cells is s's whole lattice component.
+    if (memo.cache != nullptr) memo.cache->recordReach(memo.cells_per_side, closed_cells);
+    return std::nullopt;
+  }
   Polyline cells;
   for (std::int64_t c = t; c >= 0; c = sc.parent[c]) {
     cells.push_back(grid.centre(static_cast<int>(c % nx), static_cast<int>(c / nx)));

@@ -19,6 +19,7 @@
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <shared_mutex>
 #include <string>
 #include <vector>
 
@@ -143,8 +144,18 @@ class RoadmapCache {
   /// The lattice decided by warm() at `cells_per_side`, or null (roadmapPath then decides
   /// nodes and edges as it goes).
   const LatticeEdges* edges(int cells_per_side) const;
-  /// Heap held by the cached grids and components (bytes).
+  /// Heap held by the cached grids and components (bytes), including the reach memo.
   std::size_t heapBytes() const;
+  /// Lattice reachability learnt from exhausted searches at `cells_per_side` (roadmapPath
+  /// with a ReachMemo): true when lattice node s lies in a recorded set (every node an
+  /// exhausted search reached from some node) and t does not, so a search from s cannot reach
+  /// t. The lattice is query-independent, so this is exactly what that search would answer.
+  bool knownApart(int cells_per_side, std::size_t s, std::size_t t) const;
+  /// Records `cells`, every node an exhausted search closed, at `cells_per_side` (recorded
+  /// sets stay disjoint; one meeting a recorded set is dropped); grids above
+  /// kReachMemoMaxCells cells keep none.
+  void recordReach(int cells_per_side, const std::vector<std::uint32_t>& cells) const;
+  static constexpr std::size_t kReachMemoMaxCells = std::size_t{1} << 20;
   /// The base roadmap resolution (cells per side): a power of two from kMinRoadmapCells up to
   /// kMaxRoadmapCells resolving the median grown radius (or, on sparse maps, the mean
   /// spacing) with about kCellsPerMedianRadius cells.
@@ -157,6 +168,9 @@ class RoadmapCache {
     std::once_flag components_once;
     std::shared_ptr<const OverComponents> components;
     std::unique_ptr<const LatticeEdges> edges;  // set by warm() only, before any query
+    std::shared_mutex reach_mutex;              // guards reach / reach_count
+    std::vector<std::uint32_t> reach;           // lattice component id per cell, 0 unknown
+    std::uint32_t reach_count = 0;
   };
   const ConfigSpace& space_;
   const double clearance_;
@@ -187,10 +201,20 @@ SeparationProof proveSeparated(const FreeSpaceGrid& grid, const OverComponents& 
 /// at this resolution; Timeout/Cancelled are reported through `stop_code`.
 /// `edges`: the grid's lattice decided in advance (RoadmapCache::edges) or null; the same
 /// answer either way up to which of an edge's two directions was tested.
+/// `memo`: a search that exhausts its component records it there, and a query whose end nodes
+/// the memo already knows apart returns nullopt without searching (the same answer).
+/// Where roadmapPath learns and looks up lattice reachability (RoadmapCache::knownApart):
+/// the map's cache and the resolution of `grid` (its cells_per_side), or none.
+struct ReachMemo {
+  const RoadmapCache* cache = nullptr;
+  int cells_per_side = 0;
+};
+
 std::optional<Polyline> roadmapPath(const FreeSpaceGrid& grid, const CircleIndex& index, Vec2 start,
                                     Vec2 goal, const StopCondition& stop, StatusCode& stop_code,
                                     const LatticeEdges* edges = nullptr,
-                                    double heuristic_weight = tuning::kLatticeHeuristicWeight);
+                                    double heuristic_weight = tuning::kLatticeHeuristicWeight,
+                                    ReachMemo memo = {});
 
 /// Whether the closed loop p (A -> B) followed by q reversed (B -> A) has winding number 0
 /// around every circle centre, i.e. p and q pass every circle on the same side. For the

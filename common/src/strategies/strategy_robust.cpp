@@ -173,8 +173,12 @@ class RoadmapSearch {
       if (level <= tuning::kProofFirstCells && separated(grid)) return std::nullopt;
       Roadmap refined;
       refined.level = level;
+      // Refinement levels remember the lattice components their exhausted searches closed
+      // (ReachMemo): on a map whose rooms hang on passages only a finer lattice threads, the
+      // next query from the same room skips the level instead of flooding it again.
       refined.path =
-          roadmapPath(grid, index_, a_, b_, stop_, refined.stop_code, map_.roadmaps->edges(level));
+          roadmapPath(grid, index_, a_, b_, stop_, refined.stop_code, map_.roadmaps->edges(level),
+                      tuning::kLatticeHeuristicWeight, ReachMemo{map_.roadmaps.get(), level});
       if (refined.stop_code != StatusCode::Ok) {
         return stopped(refined.stop_code,
                        "during the roadmap search at " + std::to_string(level) + " cells per side");

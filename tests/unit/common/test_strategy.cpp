@@ -355,6 +355,75 @@ TEST(FreeSpaceGrid, LatticeDecidedOnceIsTheLazyLattice) {
   EXPECT_EQ(cache.edges(96), nullptr);
 }
 
+// The reach memo of the refinement levels (RoadmapCache::knownApart / recordReach): an
+// exhausted search records what it reached, later queries starting there skip the search,
+// and every answer is the one a search without the memo gives. A closed ring of circles
+// makes a pocket whose lattice component no search from inside leaves.
+TEST(FreeSpaceGrid, ReachMemoAnswersWhatTheSearchAnswers) {
+  ConfigSpace ring{{{0.0, 0.0}, {1.0, 1.0}}, {}};
+  for (int k = 0; k < 24; ++k) {
+    const double t = 2.0 * std::numbers::pi * k / 24.0;
+    ring.circles.push_back({0.5 + 0.25 * std::cos(t), 0.5 + 0.25 * std::sin(t), 0.05});
+  }
+  {
+    const CircleIndex index(ring, 1e-9);
+    const detail::RoadmapCache cache(ring, 1e-9);
+    const auto g = cache.grid(64);
+    const detail::ReachMemo memo{&cache, 64};
+    const Vec2 in1{0.45, 0.5}, in2{0.55, 0.58}, out{0.05, 0.05};
+    StatusCode sc = StatusCode::Ok;
+    const std::size_t bytes0 = cache.heapBytes();
+    EXPECT_FALSE(detail::roadmapPath(*g, index, in1, out, StopCondition{}, sc, nullptr,
+                                     tuning::kLatticeHeuristicWeight, memo));
+    EXPECT_GT(cache.heapBytes(), bytes0);  // the pocket's component is recorded
+    int i, j;
+    g->cellOf(in2, i, j);
+    const std::size_t c_in2 = g->index(i, j);
+    g->cellOf(out, i, j);
+    const std::size_t c_out = g->index(i, j);
+    EXPECT_TRUE(cache.knownApart(64, c_in2, c_out));
+    EXPECT_FALSE(cache.knownApart(64, c_out, c_in2));  // the outside was never searched
+    EXPECT_FALSE(cache.knownApart(32, c_in2, c_out));  // another resolution knows nothing
+    EXPECT_FALSE(detail::roadmapPath(*g, index, in2, out, StopCondition{}, sc, nullptr,
+                                     tuning::kLatticeHeuristicWeight, memo));
+    const auto inside = detail::roadmapPath(*g, index, in2, in1, StopCondition{}, sc, nullptr,
+                                            tuning::kLatticeHeuristicWeight, memo);
+    ASSERT_TRUE(inside);
+    EXPECT_EQ(*inside, *detail::roadmapPath(*g, index, in2, in1, StopCondition{}, sc));
+  }
+  // Random maps, random queries in sequence: with and without the memo the same answers.
+  std::mt19937_64 rng(17);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  int apart = 0, found = 0;
+  for (int map_k = 0; map_k < 4; ++map_k) {
+    ConfigSpace space = ring;
+    for (int k = 0; k < 120; ++k) space.circles.push_back({u(rng), u(rng), 0.01 + 0.05 * u(rng)});
+    const CircleIndex index(space, 1e-9);
+    const detail::RoadmapCache cache(space, 1e-9);
+    for (int n : {32, 64}) {
+      const auto g = cache.grid(n);
+      for (int q = 0; q < 40; ++q) {
+        const Vec2 a{u(rng), u(rng)}, b{u(rng), u(rng)};
+        if (!index.pointFree(a) || !index.pointFree(b)) continue;
+        StatusCode sc1 = StatusCode::Ok, sc2 = StatusCode::Ok;
+        const auto plain = detail::roadmapPath(*g, index, a, b, StopCondition{}, sc1);
+        const auto memo =
+            detail::roadmapPath(*g, index, a, b, StopCondition{}, sc2, nullptr,
+                                tuning::kLatticeHeuristicWeight, detail::ReachMemo{&cache, n});
+        ASSERT_EQ(plain.has_value(), memo.has_value()) << "map " << map_k << " query " << q;
+        if (plain) {
+          EXPECT_EQ(*plain, *memo);
+          ++found;
+        } else {
+          ++apart;
+        }
+      }
+    }
+  }
+  EXPECT_GT(apart, 20);
+  EXPECT_GT(found, 25);
+}
+
 // Small maps plan serially whatever executor is given (their tasks are too short to hand
 // off); large ones use it. Same path either way.
 class CountingExecutor final : public TaskExecutor {
