@@ -21,7 +21,7 @@ FROM debian:bookworm-slim AS runtime
 COPY .ci/install-deps.sh /tmp/install-deps.sh
 RUN HPPM_DEPS=runtime bash /tmp/install-deps.sh \
  && rm -rf /var/lib/apt/lists/* /tmp/install-deps.sh \
- && useradd --system --uid 10001 --user-group --no-create-home --shell /usr/sbin/nologin hppm
+ && useradd --uid 10001 --user-group --no-create-home --shell /usr/sbin/nologin hppm
 COPY --from=build /opt/hppm /opt/hppm
 # share/hppm holds hppmd.json (default config), cyclonedds-*.xml (profiles) and maps/
 # (the sample maps, preloaded below). The container profile discovers peers by unicast:

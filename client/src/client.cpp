@@ -106,6 +106,7 @@ struct Client::Impl {
     bool alive = true;
     std::size_t outstanding = 0;  // this client's requests it has not answered
     std::uint64_t last_pick = 0;  // when it was last chosen (ties go to the longest unused)
+    std::uint64_t samples = 0;    // status samples received from it
   };
 
   struct Entry {
@@ -305,6 +306,7 @@ struct Client::Impl {
         events.push_back({ServerEvent::Kind::Joined, sid, "", 0, 0});
       }
       it->second.status = std::move(s.msg);
+      ++it->second.samples;
       if (participant_key) it->second.participant = participant_key;
       if (it->second.status.shutting_down) usable.erase(sid);
     }
@@ -1032,12 +1034,37 @@ Result<common::Map> Client::getMap(const std::string& map_id) {
 }
 
 Result<common::Map> Client::getMap(const std::string& map_id, std::chrono::milliseconds timeout) {
+  const auto deadline = Clock::now() + timeout;
+  Impl& m = *impl_;
+  std::map<std::string, std::uint64_t> seen;  // status samples per server at the call
+  {
+    std::lock_guard lock(m.mutex);
+    for (const auto& [sid, srv] : m.servers) seen[sid] = srv.samples;
+  }
   auto listed = listMaps(timeout);
   if (!listed) return listed.status();
-  std::lock_guard lock(impl_->mutex);
-  for (const auto& [name, e] : impl_->listedLocked()) {
-    if (name == map_id) return e->map;
+  std::unique_lock lock(m.mutex);
+  auto find = [&]() -> const dds::MapEntryMsg* {
+    for (const auto& [name, e] : m.listedLocked()) {
+      if (name == map_id) return e;
+    }
+    return nullptr;
+  };
+  // Not listed: it may have been uploaded (by another client) just before this call, after
+  // the last status a server published. A usable server's status was already seen when it
+  // became usable, so a newer one from every usable server was published after this call
+  // began and lists every map acknowledged before it (one status period, 0.5 s by default).
+  if (find() == nullptr) {
+    m.changed.wait_until(lock, deadline, [&] {
+      if (m.stopping || find() != nullptr) return true;
+      for (const auto& sid : m.usable) {
+        auto at = seen.find(sid);
+        if (m.servers.at(sid).samples <= (at == seen.end() ? 0 : at->second)) return false;
+      }
+      return m.registryCompleteLocked();
+    });
   }
+  if (const dds::MapEntryMsg* e = find()) return e->map;
   return Status(StatusCode::UnknownMap, "map_id: the server holds no map '" + map_id + "'");
 }
 

@@ -1,5 +1,5 @@
 // Several hppmd on one domain, and the client's own defences (issue 10). Domain ids 63-67,
-// 69 (throughput, by hand), 71-73.
+// 69 (throughput, by hand), 71-74.
 //
 //  - ThreeServersEightClients: each request computed by exactly one server, paths identical
 //    to the in-process core (`hppm plan --local`), work spread over the servers.
@@ -8,7 +8,11 @@
 //  - LateServerServesEarlierUploads / UploadGetsOneVersionOnEveryServer: registry agreement.
 //  - ForgedRepliesAreNeverReturned: a participant answering a victim's requests (and one
 //    posing as a server) never gets a forged path returned as ok.
-// Sizes: HPPM_DIST_REQUESTS requests per client (default 100).
+//  - StatusShowsEveryServer: `hppm status` (text and --json) lists all three servers.
+//  - BusyIsFailedOverToAnotherServer: a busy (queue full) reply is resent to another server.
+//  - RacingUploadsConvergeAndKeepEveryAcknowledgedUpload: the agreement rule under races.
+// Sizes: HPPM_DIST_REQUESTS requests per client (default 100), HPPM_DIST_BUSY_REQUESTS (60),
+// HPPM_DIST_RACE_ROUNDS (8).
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -890,4 +894,38 @@ TEST(MultiServer, RacingUploadsConvergeAndKeepEveryAcknowledgedUpload) {
   }
   for (auto& s : servers) EXPECT_EQ(s->stop(), 0) << s->log();
   std::filesystem::remove_all(base);
+}
+
+// A client that starts right after another client's upload finds the map (getMap, which
+// `hppm plan --map` uses), although no server has published a status listing it yet: the
+// servers publish their status only every 2 s here, so the first status the new client sees
+// predates the upload.
+TEST(MultiServer, MapUploadedJustBeforeIsFoundByANewClient) {
+  const std::uint32_t domain = 74;
+  const std::filesystem::path cfg = std::filesystem::path(HPPM_SYSTEST_LOG_DIR) /
+                                    ("fresh-upload-" + std::to_string(::getpid()) + ".json");
+  std::ofstream(cfg) << R"({"status_period_ms": 2000})";
+  std::vector<std::unique_ptr<hppm::test::ServerProcess>> servers;
+  for (int i = 1; i <= 2; ++i) {
+    auto o = serverOptions(domain, "f" + std::to_string(i));
+    o.config = cfg.string();
+    servers.push_back(std::make_unique<hppm::test::ServerProcess>(o));
+    ASSERT_TRUE(servers.back()->start()) << servers.back()->error();
+  }
+  Client uploader = makeClient(domain);
+  ASSERT_TRUE(seesServersHolding(uploader, 2, "paper-200-s1"));
+  auto map = loadMap("paper-200-s1");
+  for (int k = 0; k < 3; ++k) {
+    map.name = "fresh-" + std::to_string(k);
+    auto v = uploader.uploadMap(map, 20s);
+    ASSERT_TRUE(v) << v.status().toString();
+    Client fresh = makeClient(domain);
+    ASSERT_TRUE(fresh.connect(20s));
+    auto got = fresh.getMap(map.name, 20s);
+    ASSERT_TRUE(got) << map.name << ": " << got.status().toString();
+    EXPECT_EQ(got.value().circles.size(), map.circles.size());
+    EXPECT_EQ(fresh.getMap("fresh-never-uploaded", 20s).status().code(), StatusCode::UnknownMap);
+  }
+  for (auto& s : servers) EXPECT_EQ(s->stop(), 0) << s->log();
+  std::filesystem::remove(cfg);
 }
