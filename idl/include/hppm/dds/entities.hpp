@@ -34,6 +34,7 @@
 #include <cstdint>
 #include <memory>
 #include <optional>
+#include <utility>
 #include <vector>
 
 #include "hppm/common/status.hpp"
@@ -98,6 +99,22 @@ class Reader {
   /// @return Internal naming the DDS error on failure.
   static common::Result<Reader> create(const Participant& participant, ReaderOptions options = {});
 
+  Reader(Reader&&) noexcept = default;
+  /// Deletes this reader's entities in the destructor's order (read condition, reader,
+  /// topic, then the filter argument), which a member-wise move assignment would not.
+  Reader& operator=(Reader&& other) noexcept {
+    if (this != &other) {
+      Reader gone(std::move(*this));  // destroyed at the end of this scope
+      filter_client_ = std::move(other.filter_client_);
+      topic_ = std::move(other.topic_);
+      reader_ = std::move(other.reader_);
+      read_condition_ = std::move(other.read_condition_);
+      limits_ = other.limits_;
+      instance_states_ = other.instance_states_;
+    }
+    return *this;
+  }
+
   /// Takes up to `max_samples` samples (loaned, returned before this returns), converts and
   /// validates each. Instance-state notifications (dispose/unregister, no data) are consumed
   /// and not returned. Never blocks.
@@ -122,12 +139,15 @@ class Reader {
 
  private:
   Reader() = default;
-  OwnedEntity topic_;  // destroyed last: after its reader
+  // Members are destroyed in reverse order. The content filter's argument must outlive the
+  // topic that calls the filter (on Cyclone's receive thread), the topic its reader, the
+  // reader its read condition.
+  std::unique_ptr<ClientId> filter_client_;  // stable address: the filter's argument
+  OwnedEntity topic_;
   OwnedEntity reader_;
   OwnedEntity read_condition_;
   Limits limits_;
   bool instance_states_ = false;
-  std::unique_ptr<ClientId> filter_client_;  // stable address: the filter's argument
 };
 
 /// A typed writer (QoS from topicQos()). For request/reply topics every write is followed
@@ -137,6 +157,18 @@ class Writer {
  public:
   /// @return Internal naming the DDS error on failure.
   static common::Result<Writer> create(const Participant& participant);
+
+  Writer(Writer&&) noexcept = default;
+  /// Deletes this writer before its topic (the destructor's order), which a member-wise
+  /// move assignment would not.
+  Writer& operator=(Writer&& other) noexcept {
+    if (this != &other) {
+      Writer gone(std::move(*this));  // destroyed at the end of this scope
+      topic_ = std::move(other.topic_);
+      writer_ = std::move(other.writer_);
+    }
+    return *this;
+  }
 
   /// Converts and writes. @return Ok; InvalidRequest / RequestTooLarge when the message
   /// does not fit the wire type (names the field); Timeout when the write blocked longer than

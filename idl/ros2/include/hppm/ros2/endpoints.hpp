@@ -30,6 +30,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "hppm/common/status.hpp"
@@ -76,6 +77,19 @@ class Reader {
   static common::Result<Reader> create(const dds::Participant& participant,
                                        const EndpointSpec& spec);
 
+  Reader(Reader&&) noexcept = default;
+  /// Deletes this reader before its topic (the destructor's order), which a member-wise
+  /// move assignment would not.
+  Reader& operator=(Reader&& other) noexcept {
+    if (this != &other) {
+      Reader gone(std::move(*this));  // destroyed at the end of this scope
+      topic_ = std::move(other.topic_);
+      reader_ = std::move(other.reader_);
+      read_condition_ = std::move(other.read_condition_);
+    }
+    return *this;
+  }
+
   /// Takes up to `max_samples` samples and converts them (loans are returned before this
   /// returns). Instance-state notifications are consumed and not returned. Never blocks.
   std::vector<Received<M>> take(std::size_t max_samples = 16);
@@ -104,6 +118,18 @@ class Writer {
   /// @return Internal naming the DDS call that failed.
   static common::Result<Writer> create(const dds::Participant& participant,
                                        const EndpointSpec& spec);
+
+  Writer(Writer&&) noexcept = default;
+  /// Deletes this writer before its topic (the destructor's order), which a member-wise
+  /// move assignment would not.
+  Writer& operator=(Writer&& other) noexcept {
+    if (this != &other) {
+      Writer gone(std::move(*this));  // destroyed at the end of this scope
+      topic_ = std::move(other.topic_);
+      writer_ = std::move(other.writer_);
+    }
+    return *this;
+  }
 
   /// Converts and writes. @return Ok; InvalidRequest when a string holds a NUL byte;
   /// Timeout when a RELIABLE write blocked longer than 1 s; Internal for other DDS errors.
