@@ -98,25 +98,23 @@ common::Result<Reader<M>> Reader<M>::create(const Participant& participant, Read
   Reader r;
   r.limits_ = options.limits;
   r.instance_states_ = options.instance_states;
-  r.topic_ = OwnedEntity(createTopic(participant, T::kKind, T::desc()));
-  if (!r.topic_.valid()) return error("dds_create_topic", r.topic_.get());
+  if (Status s =
+          r.entities_.adoptTopic(createTopic(participant, T::kKind, T::desc()), "dds_create_topic");
+      !s) {
+    return s;
+  }
   if constexpr (T::kClientAddressed) {
     if (options.only_client) {
-      r.filter_client_ = std::make_unique<ClientId>(*options.only_client);
+      auto only = std::make_shared<ClientId>(*options.only_client);
+      r.entities_.keepWithTopic(only);
       const dds_return_t rc = dds_set_topic_filter_and_arg(
-          r.topic_.get(), &clientFilter<typename T::Wire>, r.filter_client_.get());
+          r.entities_.topic(), &clientFilter<typename T::Wire>, only.get());
       if (rc < 0) return error("dds_set_topic_filter_and_arg", rc);
     }
   }
   detail::QosPtr qos;
   detail::fillReaderQos(T::kKind, qos.qos);
-  r.reader_ =
-      OwnedEntity(dds_create_reader(participant.handle(), r.topic_.get(), qos.qos, nullptr));
-  if (!r.reader_.valid()) return error("dds_create_reader", r.reader_.get());
-  r.read_condition_ = OwnedEntity(dds_create_readcondition(r.reader_.get(), DDS_ANY_STATE));
-  if (!r.read_condition_.valid()) {
-    return error("dds_create_readcondition", r.read_condition_.get());
-  }
+  if (Status s = r.entities_.createReader(participant.handle(), qos.qos); !s) return s;
   return r;
 }
 
@@ -124,21 +122,22 @@ template <typename M>
 std::vector<Received<M>> Reader<M>::take(std::size_t max_samples) {
   using W = typename Traits<M>::Wire;
   std::vector<Received<M>> out;
-  raw::take(reader_.get(), max_samples, [&](const void* sample, const raw::SampleInfo& info) {
-    if (!info.valid_data && !instance_states_) return;  // notification: consumed
-    Received<M> rec;
-    rec.status = fromWire(*static_cast<const W*>(sample), limits_, rec.msg);
-    rec.publication_handle = info.publication_handle;
-    rec.valid_data = info.valid_data;
-    rec.instance_alive = info.instance_alive;
-    out.push_back(std::move(rec));
-  });
+  raw::take(entities_.endpoint(), max_samples,
+            [&](const void* sample, const raw::SampleInfo& info) {
+              if (!info.valid_data && !instance_states_) return;  // notification: consumed
+              Received<M> rec;
+              rec.status = fromWire(*static_cast<const W*>(sample), limits_, rec.msg);
+              rec.publication_handle = info.publication_handle;
+              rec.valid_data = info.valid_data;
+              rec.instance_alive = info.instance_alive;
+              out.push_back(std::move(rec));
+            });
   return out;
 }
 
 template <typename M>
 std::optional<ClientId> Reader<M>::writerParticipant(std::uint64_t publication_handle) const {
-  auto ep = raw::matchedWriterEndpoint(reader_.get(), publication_handle);
+  auto ep = raw::matchedWriterEndpoint(entities_.endpoint(), publication_handle);
   if (!ep) return std::nullopt;
   return ep->participant;
 }
@@ -146,19 +145,20 @@ std::optional<ClientId> Reader<M>::writerParticipant(std::uint64_t publication_h
 template <typename M>
 std::vector<ClientId> Reader<M>::matchedWriterParticipants() const {
   std::vector<ClientId> out;
-  for (const auto& ep : raw::matchedWriterEndpoints(reader_.get())) out.push_back(ep.participant);
+  for (const auto& ep : raw::matchedWriterEndpoints(entities_.endpoint()))
+    out.push_back(ep.participant);
   return out;
 }
 
 template <typename M>
 std::uint32_t Reader<M>::matchedWriters() const {
-  return raw::matchedWriters(reader_.get());
+  return raw::matchedWriters(entities_.endpoint());
 }
 
 template <typename M>
 std::uint32_t Reader<M>::aliveWriters() const {
   dds_liveliness_changed_status_t st{};
-  if (dds_get_liveliness_changed_status(reader_.get(), &st) < 0) return 0;
+  if (dds_get_liveliness_changed_status(entities_.endpoint(), &st) < 0) return 0;
   return st.alive_count;
 }
 
@@ -168,13 +168,14 @@ template <typename M>
 common::Result<Writer<M>> Writer<M>::create(const Participant& participant) {
   using T = Traits<M>;
   Writer w;
-  w.topic_ = OwnedEntity(createTopic(participant, T::kKind, T::desc()));
-  if (!w.topic_.valid()) return error("dds_create_topic", w.topic_.get());
+  if (Status s =
+          w.entities_.adoptTopic(createTopic(participant, T::kKind, T::desc()), "dds_create_topic");
+      !s) {
+    return s;
+  }
   detail::QosPtr qos;
   detail::fillWriterQos(T::kKind, qos.qos);
-  w.writer_ =
-      OwnedEntity(dds_create_writer(participant.handle(), w.topic_.get(), qos.qos, nullptr));
-  if (!w.writer_.valid()) return error("dds_create_writer", w.writer_.get());
+  if (Status s = w.entities_.createWriter(participant.handle(), qos.qos); !s) return s;
   return w;
 }
 
@@ -183,11 +184,11 @@ Status Writer<M>::write(const M& msg) {
   using T = Traits<M>;
   WireHolder<typename T::Wire> wire;
   if (Status s = toWire(msg, wire); !s) return s;
-  if (Status s = raw::write(writer_.get(), &wire.sample); !s) return s;
+  if (Status s = raw::write(entities_.endpoint(), &wire.sample); !s) return s;
   // One instance per request/reply: drop it from the instance tables now. Data already
   // written stays in the writer history until acknowledged.
   if (topicQos(T::kKind).unregister_after_write) {
-    return raw::unregisterInstance(writer_.get(), &wire.sample);
+    return raw::unregisterInstance(entities_.endpoint(), &wire.sample);
   }
   return {};
 }
@@ -196,24 +197,25 @@ template <typename M>
 Status Writer<M>::dispose(const M& msg) {
   WireHolder<typename Traits<M>::Wire> wire;
   if (Status s = toWire(msg, wire); !s) return s;
-  if (Status s = raw::dispose(writer_.get(), &wire.sample); !s) return s;
-  return raw::unregisterInstance(writer_.get(), &wire.sample);
+  if (Status s = raw::dispose(entities_.endpoint(), &wire.sample); !s) return s;
+  return raw::unregisterInstance(entities_.endpoint(), &wire.sample);
 }
 
 template <typename M>
 ClientId Writer<M>::guid() const {
-  return raw::guid(writer_.get());
+  return raw::guid(entities_.endpoint());
 }
 
 template <typename M>
 std::uint32_t Writer<M>::matchedReaders() const {
-  return raw::matchedReaders(writer_.get());
+  return raw::matchedReaders(entities_.endpoint());
 }
 
 template <typename M>
 std::vector<ClientId> Writer<M>::matchedReaderParticipants() const {
   std::vector<ClientId> out;
-  for (const auto& ep : raw::matchedReaderEndpoints(writer_.get())) out.push_back(ep.participant);
+  for (const auto& ep : raw::matchedReaderEndpoints(entities_.endpoint()))
+    out.push_back(ep.participant);
   return out;
 }
 

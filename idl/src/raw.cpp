@@ -16,6 +16,27 @@ void OwnedEntity::reset() noexcept {
   handle_ = 0;
 }
 
+Status EndpointEntities::adoptTopic(Entity topic, const std::string& what) {
+  topic_ = OwnedEntity(topic);
+  if (!topic_.valid()) return raw::error(what.c_str(), topic);
+  return {};
+}
+
+Status EndpointEntities::createReader(Entity participant, const dds_qos* qos) {
+  endpoint_ = OwnedEntity(dds_create_reader(participant, topic_.get(), qos, nullptr));
+  if (!endpoint_.valid()) return raw::error("dds_create_reader", endpoint_.get());
+  read_condition_ = OwnedEntity(dds_create_readcondition(endpoint_.get(), DDS_ANY_STATE));
+  if (!read_condition_.valid())
+    return raw::error("dds_create_readcondition", read_condition_.get());
+  return {};
+}
+
+Status EndpointEntities::createWriter(Entity participant, const dds_qos* qos) {
+  endpoint_ = OwnedEntity(dds_create_writer(participant, topic_.get(), qos, nullptr));
+  if (!endpoint_.valid()) return raw::error("dds_create_writer", endpoint_.get());
+  return {};
+}
+
 namespace raw {
 
 Status error(const char* what, std::int32_t rc) {

@@ -69,17 +69,14 @@ common::Result<Reader<M>> Reader<M>::create(const dds::Participant& participant,
   Reader r;
   Qos qos;
   fillQos(spec, false, qos.q);
-  r.topic_ = OwnedEntity(dds_create_topic(participant.handle(), detail::WireTraits<M>::descriptor(),
-                                          spec.topic.c_str(), nullptr, nullptr));
-  if (!r.topic_.valid()) {
-    return error(("dds_create_topic \"" + spec.topic + "\"").c_str(), r.topic_.get());
+  if (Status s = r.entities_.adoptTopic(
+          dds_create_topic(participant.handle(), detail::WireTraits<M>::descriptor(),
+                           spec.topic.c_str(), nullptr, nullptr),
+          "dds_create_topic \"" + spec.topic + "\"");
+      !s) {
+    return s;
   }
-  r.reader_ = OwnedEntity(dds_create_reader(participant.handle(), r.topic_.get(), qos.q, nullptr));
-  if (!r.reader_.valid()) return error("dds_create_reader", r.reader_.get());
-  r.read_condition_ = OwnedEntity(dds_create_readcondition(r.reader_.get(), DDS_ANY_STATE));
-  if (!r.read_condition_.valid()) {
-    return error("dds_create_readcondition", r.read_condition_.get());
-  }
+  if (Status s = r.entities_.createReader(participant.handle(), qos.q); !s) return s;
   return r;
 }
 
@@ -87,7 +84,7 @@ template <typename M>
 std::vector<Received<M>> Reader<M>::take(std::size_t max_samples) {
   using W = typename detail::WireTraits<M>::Wire;
   std::vector<Received<M>> out;
-  dds::raw::take(reader_.get(), max_samples,
+  dds::raw::take(entities_.endpoint(), max_samples,
                  [&](const void* sample, const dds::raw::SampleInfo& info) {
                    if (!info.valid_data) return;  // instance-state notification: consumed
                    Received<M> rec;
@@ -101,13 +98,13 @@ std::vector<Received<M>> Reader<M>::take(std::size_t max_samples) {
 
 template <typename M>
 std::uint32_t Reader<M>::matchedWriters() const {
-  return dds::raw::matchedWriters(reader_.get());
+  return dds::raw::matchedWriters(entities_.endpoint());
 }
 
 template <typename M>
 std::optional<std::string> Reader<M>::matchedWriterUserData(
     std::uint64_t publication_handle) const {
-  auto ep = dds::raw::matchedWriterEndpoint(reader_.get(), publication_handle);
+  auto ep = dds::raw::matchedWriterEndpoint(entities_.endpoint(), publication_handle);
   if (!ep) return std::nullopt;
   return std::string(ep->user_data.begin(), ep->user_data.end());
 }
@@ -120,13 +117,14 @@ common::Result<Writer<M>> Writer<M>::create(const dds::Participant& participant,
   Writer w;
   Qos qos;
   fillQos(spec, true, qos.q);
-  w.topic_ = OwnedEntity(dds_create_topic(participant.handle(), detail::WireTraits<M>::descriptor(),
-                                          spec.topic.c_str(), nullptr, nullptr));
-  if (!w.topic_.valid()) {
-    return error(("dds_create_topic \"" + spec.topic + "\"").c_str(), w.topic_.get());
+  if (Status s = w.entities_.adoptTopic(
+          dds_create_topic(participant.handle(), detail::WireTraits<M>::descriptor(),
+                           spec.topic.c_str(), nullptr, nullptr),
+          "dds_create_topic \"" + spec.topic + "\"");
+      !s) {
+    return s;
   }
-  w.writer_ = OwnedEntity(dds_create_writer(participant.handle(), w.topic_.get(), qos.q, nullptr));
-  if (!w.writer_.valid()) return error("dds_create_writer", w.writer_.get());
+  if (Status s = w.entities_.createWriter(participant.handle(), qos.q); !s) return s;
   return w;
 }
 
@@ -134,18 +132,18 @@ template <typename M>
 Status Writer<M>::write(const M& msg) {
   detail::WireHolder<typename detail::WireTraits<M>::Wire> wire;
   if (Status s = detail::toWire(msg, wire); !s) return s;
-  return dds::raw::write(writer_.get(), &wire.sample);
+  return dds::raw::write(entities_.endpoint(), &wire.sample);
 }
 
 template <typename M>
 std::uint32_t Writer<M>::matchedReaders() const {
-  return dds::raw::matchedReaders(writer_.get());
+  return dds::raw::matchedReaders(entities_.endpoint());
 }
 
 template <typename M>
 std::vector<std::string> Writer<M>::matchedReaderUserData() const {
   std::vector<std::string> out;
-  for (const auto& ep : dds::raw::matchedReaderEndpoints(writer_.get())) {
+  for (const auto& ep : dds::raw::matchedReaderEndpoints(entities_.endpoint())) {
     out.emplace_back(ep.user_data.begin(), ep.user_data.end());
   }
   return out;
@@ -154,7 +152,7 @@ std::vector<std::string> Writer<M>::matchedReaderUserData() const {
 template <typename M>
 std::uint64_t Writer<M>::instanceHandle() const {
   dds_instance_handle_t ih = 0;
-  if (dds_get_instance_handle(writer_.get(), &ih) < 0) return 0;
+  if (dds_get_instance_handle(entities_.endpoint(), &ih) < 0) return 0;
   return ih;
 }
 

@@ -25,9 +25,9 @@
 ///
 /// Thread-safety: all operations may be called from any thread (Cyclone's API is thread-safe);
 /// take() on one reader from several threads is safe but splits the samples between them.
-/// Objects are move-only (OwnedEntity members); destroying one deletes its DDS entities (a
-/// participant deletes everything it contains, so destroy readers/writers first or together). No
-/// function throws except on std::bad_alloc.
+/// Objects are move-only (OwnedEntity / EndpointEntities members); destroying one deletes its DDS
+/// entities (a participant deletes everything it contains, so destroy readers/writers first or
+/// together). No function throws except on std::bad_alloc.
 
 #include <chrono>
 #include <cstddef>
@@ -99,22 +99,6 @@ class Reader {
   /// @return Internal naming the DDS error on failure.
   static common::Result<Reader> create(const Participant& participant, ReaderOptions options = {});
 
-  Reader(Reader&&) noexcept = default;
-  /// Deletes this reader's entities in the destructor's order (read condition, reader,
-  /// topic, then the filter argument), which a member-wise move assignment would not.
-  Reader& operator=(Reader&& other) noexcept {
-    if (this != &other) {
-      Reader gone(std::move(*this));  // destroyed at the end of this scope
-      filter_client_ = std::move(other.filter_client_);
-      topic_ = std::move(other.topic_);
-      reader_ = std::move(other.reader_);
-      read_condition_ = std::move(other.read_condition_);
-      limits_ = other.limits_;
-      instance_states_ = other.instance_states_;
-    }
-    return *this;
-  }
-
   /// Takes up to `max_samples` samples (loaned, returned before this returns), converts and
   /// validates each. Instance-state notifications (dispose/unregister, no data) are consumed
   /// and not returned. Never blocks.
@@ -133,19 +117,13 @@ class Reader {
   /// Writers currently alive by their liveliness QoS (drops ~1 lease after a kill -9).
   std::uint32_t aliveWriters() const;
 
-  Entity handle() const noexcept { return reader_.get(); }
+  Entity handle() const noexcept { return entities_.endpoint(); }
   /// A read condition that is triggered while any sample is in the reader (attach to a WaitSet).
-  Entity readCondition() const noexcept { return read_condition_.get(); }
+  Entity readCondition() const noexcept { return entities_.readCondition(); }
 
  private:
   Reader() = default;
-  // Members are destroyed in reverse order. The content filter's argument must outlive the
-  // topic that calls the filter (on Cyclone's receive thread), the topic its reader, the
-  // reader its read condition.
-  std::unique_ptr<ClientId> filter_client_;  // stable address: the filter's argument
-  OwnedEntity topic_;
-  OwnedEntity reader_;
-  OwnedEntity read_condition_;
+  EndpointEntities entities_;  // the content filter's argument lives with the topic
   Limits limits_;
   bool instance_states_ = false;
 };
@@ -157,18 +135,6 @@ class Writer {
  public:
   /// @return Internal naming the DDS error on failure.
   static common::Result<Writer> create(const Participant& participant);
-
-  Writer(Writer&&) noexcept = default;
-  /// Deletes this writer before its topic (the destructor's order), which a member-wise
-  /// move assignment would not.
-  Writer& operator=(Writer&& other) noexcept {
-    if (this != &other) {
-      Writer gone(std::move(*this));  // destroyed at the end of this scope
-      topic_ = std::move(other.topic_);
-      writer_ = std::move(other.writer_);
-    }
-    return *this;
-  }
 
   /// Converts and writes. @return Ok; InvalidRequest / RequestTooLarge when the message
   /// does not fit the wire type (names the field); Timeout when the write blocked longer than
@@ -187,12 +153,11 @@ class Writer {
   /// The participants (GUIDs) of every matched reader.
   std::vector<ClientId> matchedReaderParticipants() const;
 
-  Entity handle() const noexcept { return writer_.get(); }
+  Entity handle() const noexcept { return entities_.endpoint(); }
 
  private:
   Writer() = default;
-  OwnedEntity topic_;  // destroyed last: after its writer
-  OwnedEntity writer_;
+  EndpointEntities entities_;
 };
 
 /// A condition the application triggers (to wake a WaitSet, e.g. on shutdown).

@@ -8,12 +8,16 @@
 #include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <optional>
+#include <string>
 #include <utility>
 #include <vector>
 
 #include "hppm/common/status.hpp"
 #include "hppm/dds/messages.hpp"
+
+struct dds_qos;  // dds_qos_t of dds/dds.h
 
 namespace hppm::dds {
 
@@ -47,6 +51,58 @@ class OwnedEntity {
 
  private:
   Entity handle_ = 0;
+};
+
+/// The entities of one typed reader or writer, deleted child first: the read condition (readers
+/// only), the reader or writer, its topic, and last what the topic's callbacks point to (a
+/// content filter's argument, called on Cyclone's receive thread). A move assignment deletes
+/// the old entities in that order before taking the other's, so the typed endpoint classes
+/// hold one of these and keep the default move operations.
+class EndpointEntities {
+ public:
+  EndpointEntities() = default;
+  EndpointEntities(EndpointEntities&&) noexcept = default;
+  EndpointEntities& operator=(EndpointEntities&& other) noexcept {
+    if (this != &other) {
+      reset();
+      topic_context_ = std::move(other.topic_context_);
+      topic_ = std::move(other.topic_);
+      endpoint_ = std::move(other.endpoint_);
+      read_condition_ = std::move(other.read_condition_);
+    }
+    return *this;
+  }
+  ~EndpointEntities() = default;  // members are destroyed in the order reset() uses
+
+  /// Deletes everything, child first.
+  void reset() noexcept {
+    read_condition_.reset();
+    endpoint_.reset();
+    topic_.reset();
+    topic_context_.reset();
+  }
+
+  /// Takes `topic` (what a dds_create_topic call returned). @return Internal naming `what`
+  /// when it is an error code.
+  common::Status adoptTopic(Entity topic, const std::string& what);
+  /// Keeps `context` alive until after the topic is deleted (set it before giving the topic
+  /// a callback that points to it).
+  void keepWithTopic(std::shared_ptr<const void> context) { topic_context_ = std::move(context); }
+  /// Creates the reader on the adopted topic and a read condition on any sample state.
+  common::Status createReader(Entity participant, const dds_qos* qos);
+  /// Creates the writer on the adopted topic.
+  common::Status createWriter(Entity participant, const dds_qos* qos);
+
+  Entity topic() const noexcept { return topic_.get(); }
+  /// The reader or writer.
+  Entity endpoint() const noexcept { return endpoint_.get(); }
+  Entity readCondition() const noexcept { return read_condition_.get(); }
+
+ private:
+  std::shared_ptr<const void> topic_context_;  // destroyed last
+  OwnedEntity topic_;
+  OwnedEntity endpoint_;
+  OwnedEntity read_condition_;  // destroyed first
 };
 
 namespace raw {

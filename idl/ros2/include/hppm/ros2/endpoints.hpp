@@ -40,7 +40,6 @@
 namespace hppm::ros2 {
 
 using dds::Entity;
-using dds::OwnedEntity;
 
 /// The QoS of one endpoint, in rmw_qos_profile_t terms (rmw_cyclonedds's
 /// create_readwrite_qos maps these onto DDS one to one).
@@ -77,19 +76,6 @@ class Reader {
   static common::Result<Reader> create(const dds::Participant& participant,
                                        const EndpointSpec& spec);
 
-  Reader(Reader&&) noexcept = default;
-  /// Deletes this reader before its topic (the destructor's order), which a member-wise
-  /// move assignment would not.
-  Reader& operator=(Reader&& other) noexcept {
-    if (this != &other) {
-      Reader gone(std::move(*this));  // destroyed at the end of this scope
-      topic_ = std::move(other.topic_);
-      reader_ = std::move(other.reader_);
-      read_condition_ = std::move(other.read_condition_);
-    }
-    return *this;
-  }
-
   /// Takes up to `max_samples` samples and converts them (loans are returned before this
   /// returns). Instance-state notifications are consumed and not returned. Never blocks.
   std::vector<Received<M>> take(std::size_t max_samples = 16);
@@ -100,15 +86,13 @@ class Reader {
   /// writer is matched (any more); "" when it has none.
   std::optional<std::string> matchedWriterUserData(std::uint64_t publication_handle) const;
 
-  Entity handle() const noexcept { return reader_.get(); }
+  Entity handle() const noexcept { return entities_.endpoint(); }
   /// Triggered while any sample is in the reader (attach to a dds::WaitSet).
-  Entity readCondition() const noexcept { return read_condition_.get(); }
+  Entity readCondition() const noexcept { return entities_.readCondition(); }
 
  private:
   Reader() = default;
-  OwnedEntity topic_;  // destroyed last: after its reader
-  OwnedEntity reader_;
-  OwnedEntity read_condition_;
+  dds::EndpointEntities entities_;
 };
 
 /// A typed writer. M as for Reader.
@@ -118,18 +102,6 @@ class Writer {
   /// @return Internal naming the DDS call that failed.
   static common::Result<Writer> create(const dds::Participant& participant,
                                        const EndpointSpec& spec);
-
-  Writer(Writer&&) noexcept = default;
-  /// Deletes this writer before its topic (the destructor's order), which a member-wise
-  /// move assignment would not.
-  Writer& operator=(Writer&& other) noexcept {
-    if (this != &other) {
-      Writer gone(std::move(*this));  // destroyed at the end of this scope
-      topic_ = std::move(other.topic_);
-      writer_ = std::move(other.writer_);
-    }
-    return *this;
-  }
 
   /// Converts and writes. @return Ok; InvalidRequest when a string holds a NUL byte;
   /// Timeout when a RELIABLE write blocked longer than 1 s; Internal for other DDS errors.
@@ -143,12 +115,11 @@ class Writer {
   /// (`pubiid`) and what peers see as publication_handle.
   std::uint64_t instanceHandle() const;
 
-  Entity handle() const noexcept { return writer_.get(); }
+  Entity handle() const noexcept { return entities_.endpoint(); }
 
  private:
   Writer() = default;
-  OwnedEntity topic_;  // destroyed last: after its writer
-  OwnedEntity writer_;
+  dds::EndpointEntities entities_;
 };
 
 /// The participant's GUID (16 bytes), e.g. for makeServiceId().
