@@ -7,10 +7,21 @@
 // runAll() inside a task applies the same argument one level down, so any nesting depth
 // works with any number of workers, including one. Helper jobs that start after their batch
 // is exhausted find the index past the end and return at once.
+//
+// Short spins before sleeping (kSpinBeforeSleep): a planning query hands the pool batches of
+// tens of microseconds to a few milliseconds, one after the other (roadmap levels, then legs).
+// A worker that went to sleep on the condition variable after one batch wakes for the next
+// one only when the scheduler gets to it, which on a loaded (or virtualised) 2-core machine
+// took longer than the batch: the caller had claimed every task itself by then, and two
+// threads ran serially at the pool's cost (issue 9: scale-20000 2 threads slower than 1). So
+// an idle worker polls the queue for a bounded time before it sleeps, and runAll's caller
+// polls its batch's completion for the same time before it sleeps. The spin is bounded, so an
+// idle pool costs nothing once it has slept.
 #include "hppm/common/worker_pool.hpp"
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <condition_variable>
 #include <deque>
 #include <exception>
@@ -20,6 +31,22 @@
 namespace hppm::common {
 namespace {
 
+constexpr std::chrono::microseconds kSpinBeforeSleep{150};
+
+/// Polls `ready` (relaxed loads with a pause) for at most kSpinBeforeSleep.
+/// @return whether it became true in time.
+template <typename Ready>
+bool spinUntil(Ready&& ready) {
+  const auto until = std::chrono::steady_clock::now() + kSpinBeforeSleep;
+  for (unsigned k = 0;; ++k) {
+    if (ready()) return true;
+    if ((k & 63u) == 63u && std::chrono::steady_clock::now() >= until) return false;
+#if defined(__x86_64__) || defined(__i386__)
+    __builtin_ia32_pause();
+#endif
+  }
+}
+
 /// One runAll() call: the tasks, a claim index and a completion count.
 struct Batch {
   std::vector<std::function<void()>>* tasks = nullptr;
@@ -28,8 +55,8 @@ struct Batch {
 
   std::mutex mutex;
   std::condition_variable all_done;
-  std::size_t finished = 0;  // guarded by mutex
-  std::exception_ptr error;  // first exception thrown by a task; guarded by mutex
+  std::atomic<std::size_t> finished{0};  // written under mutex; polled without it
+  std::exception_ptr error;              // first exception thrown by a task; guarded by mutex
 
   /// Claims and runs one task. @return false when nothing was left to claim.
   bool runOne() {
@@ -43,7 +70,7 @@ struct Batch {
     }
     std::lock_guard lock(mutex);
     if (caught && !error) error = caught;
-    if (++finished == total) all_done.notify_all();
+    if (finished.fetch_add(1, std::memory_order_acq_rel) + 1 == total) all_done.notify_all();
     return true;
   }
 };
@@ -54,19 +81,26 @@ struct WorkerPool::Impl {
   mutable std::mutex mutex;
   std::condition_variable wake;
   std::deque<std::function<void()>> queue;  // guarded by mutex
+  std::atomic<std::size_t> queued{0};       // queue.size(), written under mutex, polled without
   bool stopping = false;                    // guarded by mutex
+  std::atomic<bool> stopping_flag{false};   // stopping, polled without the mutex
   std::atomic<std::size_t> job_exceptions{0};
   std::vector<std::thread> threads;
 
   void workerLoop() {
     for (;;) {
       std::function<void()> job;
+      spinUntil([this] {
+        return queued.load(std::memory_order_relaxed) != 0 ||
+               stopping_flag.load(std::memory_order_relaxed);
+      });
       {
         std::unique_lock lock(mutex);
         wake.wait(lock, [this] { return stopping || !queue.empty(); });
         if (queue.empty()) return;  // stopping and drained
         job = std::move(queue.front());
         queue.pop_front();
+        queued.store(queue.size(), std::memory_order_relaxed);
       }
       // Firewall: a throwing job must not take the worker thread (and the process) down.
       try {
@@ -81,6 +115,7 @@ struct WorkerPool::Impl {
     {
       std::lock_guard lock(mutex);
       queue.push_back(std::move(job));
+      queued.store(queue.size(), std::memory_order_relaxed);
     }
     wake.notify_one();
   }
@@ -96,6 +131,7 @@ WorkerPool::~WorkerPool() {
   {
     std::lock_guard lock(impl_->mutex);
     impl_->stopping = true;
+    impl_->stopping_flag.store(true, std::memory_order_relaxed);
   }
   impl_->wake.notify_all();
   for (auto& t : impl_->threads) t.join();
@@ -121,8 +157,10 @@ void WorkerPool::runAll(std::vector<std::function<void()>>& tasks) {
   }
   while (batch->runOne()) {
   }
+  // The helpers' last tasks are running; they usually end within the spin.
+  spinUntil([&] { return batch->finished.load(std::memory_order_acquire) == batch->total; });
   std::unique_lock lock(batch->mutex);
-  batch->all_done.wait(lock, [&] { return batch->finished == batch->total; });
+  batch->all_done.wait(lock, [&] { return batch->finished.load() == batch->total; });
   if (batch->error) std::rethrow_exception(batch->error);
 }
 

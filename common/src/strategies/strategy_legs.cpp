@@ -8,6 +8,7 @@
 #include "planner/prepared_map_data.hpp"
 #include "strategies/leg_tracer.hpp"
 #include "strategies/strategy_aux.hpp"
+#include "strategies/strategy_shorten.hpp"
 
 namespace hppm::common::detail {
 
@@ -36,6 +37,11 @@ LegOutcome runOne(const PreparedMapData& map, const CircleIndex& index, const Le
       out.exact = index.segmentFree(out.track.points[k - 1], out.track.points[k]);
     }
     if (!out.exact) out.track.reason = "traced curve failed the exact segment check";
+    if (out.exact && task.shorten) {
+      // shortenPath keeps an exactly free polyline exactly free (every change is checked).
+      out.track.points = shortenPath(out.track.points, index, stop);
+      out.track.length = polylineLength(out.track.points);
+    }
   }
   out.time_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();

@@ -30,6 +30,9 @@ struct LegTask {
   Bounds roi;                    ///< region of interest (map frame, inside the bounds)
   double repulsion_scale = 1.0;  ///< factor on the rule's |p_i| (1 = the rule)
   std::uint32_t max_steps = 0;   ///< 0 = options.max_steps or the tracker's default
+  /// Shorten a usable curve inside the task (shortenPath, exact checks, same end points), so
+  /// that this part of the path's shortening runs in parallel with the other legs.
+  bool shorten = false;
 };
 
 struct LegOutcome {

@@ -24,7 +24,9 @@
 //    assembly fails the exact check, both reported in failed_tracks (plan() runs the
 //    independent validator last).
 // Tasks (resolutions, legs) go to the executor only on maps of kParallelMinCircles or more;
-// smaller maps run serially (same tasks, same order, same path).
+// smaller maps run serially (same tasks, same order, same path). On those large maps each leg
+// task also shortens its own curve, so most of step 4's work runs in parallel too, and the
+// roadmap levels are handed out finest first (the caller takes the longest search).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -143,9 +145,13 @@ class RoadmapSearch {
 
  private:
   void searchInParallel(std::vector<Roadmap>& attempts, TaskExecutor& executor) {
+    // The finest (most expensive) level first: the calling thread claims jobs[0] at once,
+    // a pool thread the next when it gets to it, so a late helper leaves the caller the long
+    // search and itself the short one instead of the reverse. Each job writes only its own
+    // attempt, so which thread runs which does not change the result.
     std::vector<std::function<void()>> jobs;
-    for (Roadmap& at : attempts) {
-      jobs.emplace_back([this, ptr = &at]() noexcept {
+    for (auto it = attempts.rbegin(); it != attempts.rend(); ++it) {
+      jobs.emplace_back([this, ptr = &*it]() noexcept {
         try {
           const auto grid = map_.roadmaps->grid(ptr->level);
           ptr->path = roadmapPath(*grid, index_, a_, b_, stop_, ptr->stop_code,
@@ -269,6 +275,11 @@ Polyline traceLegsAlong(const PreparedMapData& map, const CircleIndex& index, co
   }
   const std::uint32_t max_steps =
       request.options.max_steps != 0 ? request.options.max_steps : tuning::kRobustLegMaxSteps;
+  // On maps large enough to run in parallel each leg shortens its own curve in its task, so
+  // most of the shortening runs on every thread; the final pass over the assembly (step 4)
+  // then only joins the pieces. Decided by the map, not the executor: the same path for any
+  // thread count.
+  const bool shorten_legs = space.circles.size() >= tuning::kParallelMinCircles;
   auto tasks_of = [&](const Piece& pc, std::vector<LegTask>& tasks) {
     LegTask t;
     t.a = rm[pc.i];
@@ -276,6 +287,7 @@ Polyline traceLegsAlong(const PreparedMapData& map, const CircleIndex& index, co
     const double margin = tuning::kLegMarginFactor * distance(t.a, t.b) + tuning::kLegMarginAbs * L;
     t.roi = legRegion(t.a, t.b, margin, space.bounds);
     t.max_steps = max_steps;
+    t.shorten = shorten_legs;
     tasks.push_back(t);
   };
   auto settle = [&](const Piece& pc, const PieceRun& run) {

@@ -459,6 +459,26 @@ TEST(RobustStrategy, SerialOnSmallMapsParallelOnLargeOnes) {
   }
 }
 
+// A real pool (roadmap levels and legs on several threads, legs shortened in their tasks)
+// gives the serial answer bit for bit, whichever thread ran which task.
+TEST(RobustStrategy, PoolOfAnySizeGivesTheSerialPathOnALargeMap) {
+  const Family& f = family("scale-20000-s1");
+  ASSERT_GE(f.map->space().circles.size(), tuning::kParallelMinCircles);
+  WorkerPool one(1), three(3);
+  InlineExecutor serial;
+  for (std::size_t q = 0; q < 4; ++q) {
+    PlanRequest req;
+    req.start = f.queries.queries[q].start;
+    req.goal = f.queries.queries[q].goal;
+    const PlanResult s = plan(*f.map, req, StopCondition{}, serial);
+    ASSERT_EQ(s.status, StatusCode::Ok) << "query " << q << ": " << s.message;
+    for (int round = 0; round < 2; ++round) {
+      EXPECT_EQ(plan(*f.map, req, StopCondition{}, one).path, s.path) << "query " << q;
+      EXPECT_EQ(plan(*f.map, req, StopCondition{}, three).path, s.path) << "query " << q;
+    }
+  }
+}
+
 // ------------------------------------------------------------------------------------
 // Every family: valid paths within a generous factor of the optimum (quality regression
 // guard, not a speed test).
