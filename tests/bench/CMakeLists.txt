@@ -70,7 +70,8 @@ set_tests_properties(bench_core_smoke PROPERTIES LABELS integration TIMEOUT 120
 # server_process.hpp), loopback profile, domains 196-198.
 find_package(benchmark REQUIRED)
 add_executable(bench_service bench_service.cpp)
-target_include_directories(bench_service PRIVATE ${PROJECT_SOURCE_DIR}/tests/system)
+target_include_directories(bench_service PRIVATE ${PROJECT_SOURCE_DIR}/tests/system
+                                                 ${PROJECT_SOURCE_DIR}/tests/support)
 target_link_libraries(bench_service PRIVATE
   hppm::client hppm::common benchmark::benchmark Threads::Threads hppm_warnings)
 target_compile_definitions(bench_service PRIVATE

@@ -8,10 +8,10 @@
 #include <unistd.h>
 
 #include <cstdio>
-#include <fstream>
-#include <sstream>
 #include <string>
 #include <vector>
+
+#include "child_process.hpp"  // readAll, lines
 
 namespace hppm::test {
 
@@ -20,13 +20,6 @@ struct CliRun {
   std::string out;  ///< stdout
   std::string err;  ///< stderr
 };
-
-inline std::string readAll(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 /// `s` quoted for /bin/sh.
 inline std::string shellQuote(const std::string& s) {
@@ -67,6 +60,15 @@ inline CliRun runHppm(const std::vector<std::string>& args, const std::string& p
     cmd += ' ';
     cmd += shellQuote(a);
   }
+  return runShell(cmd);
+}
+
+/// Runs `hppm` with `args`, a shell-syntax argument text (e.g. "--domain 71 status"), after
+/// `prefix`.
+inline CliRun runHppmLine(const std::string& args, const std::string& prefix = "") {
+  std::string cmd = prefix + shellQuote(HPPM_CLI_PATH);
+  cmd += ' ';
+  cmd += args;
   return runShell(cmd);
 }
 

@@ -21,25 +21,17 @@
 /// Compile definitions (set by hppm_add_system_test in tests/system/CMakeLists.txt):
 /// HPPMD_PATH, HPPM_LOOPBACK_PROFILE, HPPM_SYSTEST_LOG_DIR, HPPM_TEST_DATA_DIR, HPPM_SOURCE_DIR.
 
-#include <fcntl.h>
-#include <signal.h>
-#include <spawn.h>
-#include <sys/types.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <atomic>
 #include <chrono>
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
-#include <fstream>
-#include <sstream>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
 
-extern char** environ;
+#include "child_process.hpp"
 
 namespace hppm::test {
 
@@ -63,23 +55,15 @@ struct ServerOptions {
 inline const bool kLoopbackProfileForced =
     ::setenv("CYCLONEDDS_URI", "file://" HPPM_LOOPBACK_PROFILE, 1) == 0;
 
-/// Exit status values of stop()/wait() besides the child's own exit code.
-inline constexpr int kKilledBySignalBase = 1000;  ///< 1000 + signal number
-inline constexpr int kStillRunning = -1;          ///< did not exit within the timeout
+// stop() and wait() return the child's exit code, kKilledBySignalBase + signal or
+// kStillRunning (child_process.hpp).
 
-/// One hppmd child process. Not copyable.
+/// One hppmd child process. Not copyable. start() again after an exit starts a new child.
 class ServerProcess {
  public:
   explicit ServerProcess(ServerOptions options) : options_(std::move(options)) {}
   ServerProcess(const ServerProcess&) = delete;
   ServerProcess& operator=(const ServerProcess&) = delete;
-  ~ServerProcess() {
-    if (pid_ > 0 && !exited_) {
-      ::kill(pid_, SIGKILL);
-      int st = 0;
-      ::waitpid(pid_, &st, 0);
-    }
-  }
 
   /// Spawns hppmd and waits for its readiness line. @return false (see error()) when the
   /// spawn failed, the child exited, or it was not ready within ready_timeout.
@@ -87,13 +71,10 @@ class ServerProcess {
     static std::atomic<int> counter{0};
     log_path_ = std::string(HPPM_SYSTEST_LOG_DIR) + "/hppmd-" + std::to_string(options_.domain) +
                 "-" + std::to_string(::getpid()) + "-" + std::to_string(counter++) + ".log";
-    std::vector<std::string> argv_s = {HPPMD_PATH, "--domain", std::to_string(options_.domain)};
-    if (!options_.config.empty()) argv_s.insert(argv_s.end(), {"--config", options_.config});
-    if (!options_.maps.empty()) argv_s.insert(argv_s.end(), {"--maps", options_.maps});
-    argv_s.insert(argv_s.end(), options_.args.begin(), options_.args.end());
-    std::vector<char*> argv;
-    for (auto& a : argv_s) argv.push_back(a.data());
-    argv.push_back(nullptr);
+    std::vector<std::string> argv = {HPPMD_PATH, "--domain", std::to_string(options_.domain)};
+    if (!options_.config.empty()) argv.insert(argv.end(), {"--config", options_.config});
+    if (!options_.maps.empty()) argv.insert(argv.end(), {"--maps", options_.maps});
+    argv.insert(argv.end(), options_.args.begin(), options_.args.end());
 
     std::vector<std::string> env_s;
     for (char** e = environ; e && *e; ++e) {
@@ -107,32 +88,16 @@ class ServerProcess {
     for (auto& e : env_s) envp.push_back(e.data());
     envp.push_back(nullptr);
 
-    posix_spawn_file_actions_t fa;
-    posix_spawn_file_actions_init(&fa);
-    posix_spawn_file_actions_addopen(&fa, 1, log_path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    posix_spawn_file_actions_adddup2(&fa, 1, 2);
-    posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
-    // The child must not inherit a blocked-signal mask that would ignore SIGTERM.
-    posix_spawnattr_t attr;
-    posix_spawnattr_init(&attr);
-    sigset_t none;
-    sigemptyset(&none);
-    posix_spawnattr_setsigmask(&attr, &none);
-    posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGMASK);
-    const int rc = posix_spawn(&pid_, HPPMD_PATH, &fa, &attr, argv.data(), envp.data());
-    posix_spawn_file_actions_destroy(&fa);
-    posix_spawnattr_destroy(&attr);
-    if (rc != 0) {
-      pid_ = -1;
-      error_ = std::string("posix_spawn ") + HPPMD_PATH + ": " + std::strerror(rc);
+    child_.emplace(argv, envp.data(), log_path_, log_path_);
+    if (!child_->started()) {
+      error_ = child_->error();
       return false;
     }
-    exited_ = false;
     const auto until = std::chrono::steady_clock::now() + options_.ready_timeout;
     while (std::chrono::steady_clock::now() < until) {
       if (log().find("hppmd ready") != std::string::npos) return true;
-      if (reap(false)) {
-        error_ = "hppmd exited during start-up (status " + std::to_string(exit_status_) +
+      if (!child_->running()) {
+        error_ = "hppmd exited during start-up (status " + std::to_string(child_->wait({})) +
                  "); log:\n" + log();
         return false;
       }
@@ -147,59 +112,35 @@ class ServerProcess {
   /// @return the exit code, kKilledBySignalBase + signal, or kStillRunning.
   int stop(std::chrono::milliseconds timeout = std::chrono::milliseconds(30000),
            int sig = SIGTERM) {
-    if (pid_ <= 0) return kStillRunning;
-    if (!exited_) ::kill(pid_, sig);
-    return wait(timeout);
+    if (!child_ || !child_->started()) return kStillRunning;
+    child_->signal(sig);
+    return child_->wait(timeout);
   }
 
   /// Sends a signal without waiting (e.g. SIGKILL to simulate a crash).
   void signal(int sig) {
-    if (pid_ > 0 && !exited_) ::kill(pid_, sig);
+    if (child_) child_->signal(sig);
   }
 
   /// Waits up to `timeout` for the child to exit. @return as stop().
   int wait(std::chrono::milliseconds timeout) {
-    const auto until = std::chrono::steady_clock::now() + timeout;
-    while (!reap(false)) {
-      if (std::chrono::steady_clock::now() >= until) return kStillRunning;
-      std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    }
-    return exit_status_;
+    if (!child_ || !child_->started()) return kStillRunning;
+    return child_->wait(timeout);
   }
 
   /// Whether the child is still running.
-  bool running() { return pid_ > 0 && !reap(false); }
+  bool running() { return child_ && child_->started() && child_->running(); }
 
   /// The child's stdout+stderr so far.
-  std::string log() const {
-    std::ifstream in(log_path_);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-  }
+  std::string log() const { return readAll(log_path_); }
   const std::string& logPath() const { return log_path_; }
   const std::string& error() const { return error_; }
-  pid_t pid() const { return pid_; }
+  pid_t pid() const { return child_ ? child_->pid() : -1; }
   std::uint32_t domain() const { return options_.domain; }
 
  private:
-  /// Collects the child's status if it exited. @return whether it has exited.
-  bool reap(bool block) {
-    if (pid_ <= 0) return true;
-    if (exited_) return true;
-    int st = 0;
-    const pid_t r = ::waitpid(pid_, &st, block ? 0 : WNOHANG);
-    if (r != pid_) return false;
-    exited_ = true;
-    exit_status_ = WIFEXITED(st) ? WEXITSTATUS(st)
-                                 : (WIFSIGNALED(st) ? kKilledBySignalBase + WTERMSIG(st) : -2);
-    return true;
-  }
-
   ServerOptions options_;
-  pid_t pid_ = -1;
-  bool exited_ = true;
-  int exit_status_ = kStillRunning;
+  std::optional<ChildProcess> child_;  // the destructor SIGKILLs one still running
   std::string log_path_;
   std::string error_;
 };

@@ -5,16 +5,12 @@
 //
 // Time bounds below are hang detectors, not speed assertions: each is many times the expected
 // value (a liveliness lease is 1 s) and far below the old behaviour (minutes).
-#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
-#include <spawn.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
 #include <fstream>
-#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -31,90 +27,41 @@ using namespace std::chrono_literals;
 const std::string kMaps = std::string(HPPM_TEST_DATA_DIR) + "/maps/";
 constexpr auto kHangBound = 30s;
 
-std::string readFile(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-std::vector<std::string> lines(const std::string& text) {
-  std::vector<std::string> out;
-  std::istringstream in(text);
-  for (std::string l; std::getline(in, l);) {
-    if (!l.empty()) out.push_back(l);
-  }
-  return out;
-}
-
-// `hppm` as a child process, stdout and stderr to files, signals on demand.
+// `hppm` as a child process, stdout and stderr to files next to the logs.
 class CliProcess {
  public:
-  explicit CliProcess(const std::vector<std::string>& args, const std::string& tag) {
-    const std::string base =
-        std::string(HPPM_SYSTEST_LOG_DIR) + "/cli-" + tag + "-" + std::to_string(::getpid());
-    out_path_ = base + ".out";
-    err_path_ = base + ".err";
-    std::vector<std::string> argv_s = {HPPM_CLI_PATH};
-    argv_s.insert(argv_s.end(), args.begin(), args.end());
-    std::vector<char*> argv;
-    for (auto& a : argv_s) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    posix_spawn_file_actions_t fa;
-    posix_spawn_file_actions_init(&fa);
-    posix_spawn_file_actions_addopen(&fa, 1, out_path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    posix_spawn_file_actions_addopen(&fa, 2, err_path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    posix_spawnattr_t attr;
-    posix_spawnattr_init(&attr);
-    sigset_t none;
-    sigemptyset(&none);
-    posix_spawnattr_setsigmask(&attr, &none);
-    posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGMASK);
-    if (posix_spawn(&pid_, HPPM_CLI_PATH, &fa, &attr, argv.data(), environ) != 0) pid_ = -1;
-    posix_spawn_file_actions_destroy(&fa);
-    posix_spawnattr_destroy(&attr);
-  }
-  ~CliProcess() {
-    if (pid_ > 0 && status_ == kStillRunning) {
-      ::kill(pid_, SIGKILL);
-      int st = 0;
-      ::waitpid(pid_, &st, 0);
-    }
-  }
-  bool started() const { return pid_ > 0; }
-  void signal(int sig) const { ::kill(pid_, sig); }
-  // Waits up to `timeout`; @return the exit code, 1000 + signal, or kStillRunning.
-  int wait(std::chrono::milliseconds timeout) {
-    const auto until = Clock::now() + timeout;
-    while (status_ == kStillRunning) {
-      int st = 0;
-      if (::waitpid(pid_, &st, WNOHANG) == pid_) {
-        status_ = WIFEXITED(st) ? WEXITSTATUS(st) : kKilledBySignalBase + WTERMSIG(st);
-        break;
-      }
-      if (Clock::now() >= until) break;
-      std::this_thread::sleep_for(5ms);
-    }
-    return status_;
-  }
+  CliProcess(const std::vector<std::string>& args, const std::string& tag)
+      : out_path_(logBase(tag) + ".out"),
+        err_path_(logBase(tag) + ".err"),
+        child_(withCli(args), environ, out_path_, err_path_) {}
+  bool started() const { return child_.started(); }
+  void signal(int sig) const { child_.signal(sig); }
+  int wait(std::chrono::milliseconds timeout) { return child_.wait(timeout); }
   // Waits until stdout holds at least `n` lines while the CLI still runs. @return whether.
   bool waitForLines(std::size_t n, std::chrono::milliseconds timeout) {
     const auto until = Clock::now() + timeout;
     while (Clock::now() < until) {
-      if (lines(out()).size() >= n) return wait(0ms) == kStillRunning;
-      if (wait(0ms) != kStillRunning) return false;
+      if (lines(out()).size() >= n) return child_.running();
+      if (!child_.running()) return false;
       std::this_thread::sleep_for(5ms);
     }
     return false;
   }
-  std::string out() const { return readFile(out_path_); }
-  std::string err() const { return readFile(err_path_); }
+  std::string out() const { return readAll(out_path_); }
+  std::string err() const { return readAll(err_path_); }
 
  private:
-  pid_t pid_ = -1;
-  int status_ = kStillRunning;
+  static std::string logBase(const std::string& tag) {
+    return std::string(HPPM_SYSTEST_LOG_DIR) + "/cli-" + tag + "-" + std::to_string(::getpid());
+  }
+  static std::vector<std::string> withCli(const std::vector<std::string>& args) {
+    std::vector<std::string> argv = {HPPM_CLI_PATH};
+    argv.insert(argv.end(), args.begin(), args.end());
+    return argv;
+  }
   std::string out_path_;
   std::string err_path_;
+  ChildProcess child_;
 };
 
 // A batch of `n` queries on paper-2000-s1 (its 21 queries repeated), written next to the logs.

@@ -16,17 +16,10 @@ const std::string kMaps = std::string(HPPM_TEST_DATA_DIR) + "/maps/";
 using hppm::test::CliRun;
 
 CliRun runCli(const std::string& args) {
-  return hppm::test::runShell(std::string(HPPM_CLI_PATH) + " " + args);
+  return hppm::test::runHppmLine(args);
 }
 
-std::vector<std::string> lines(const std::string& text) {
-  std::vector<std::string> out;
-  std::istringstream in(text);
-  for (std::string l; std::getline(in, l);) {
-    if (!l.empty()) out.push_back(l);
-  }
-  return out;
-}
+using hppm::test::lines;
 
 hppm::test::ServerOptions serverOptions(std::uint32_t domain) {
   hppm::test::ServerOptions o;

@@ -8,6 +8,7 @@
 #include <thread>
 #include <vector>
 
+#include "client_support.hpp"
 #include "hppm/client/client.hpp"
 #include "hppm/common/map_io.hpp"
 #include "hppm/common/path_validator.hpp"
@@ -20,66 +21,15 @@ using hppm::client::Client;
 using hppm::client::PlanQuery;
 using hppm::common::PlanResult;
 using hppm::common::StatusCode;
+using hppm::test::eventually;
+using hppm::test::fixedOptions;
+using hppm::test::kSampleMaps;
+using hppm::test::loadMap;
+using hppm::test::loadQueries;
+using hppm::test::makeClient;
+using hppm::test::planLocally;
 
 namespace {
-
-const std::string kMaps = std::string(HPPM_TEST_DATA_DIR) + "/maps/";
-
-hppm::common::Map loadMap(const std::string& name) {
-  auto m = hppm::common::loadMapFile(kMaps + name + ".map.json");
-  if (!m) {
-    ADD_FAILURE() << m.status().toString();
-    return {};
-  }
-  return m.value();
-}
-
-std::vector<hppm::common::Query> loadQueries(const std::string& name) {
-  auto q = hppm::common::loadQueriesFile(kMaps + name + ".queries.json");
-  if (!q) {
-    ADD_FAILURE() << q.status().toString();
-    return {};
-  }
-  return q.value().queries;
-}
-
-Client makeClient(std::uint32_t domain) {
-  hppm::client::ClientOptions o;
-  o.domain_id = domain;
-  o.default_timeout = 30s;
-  auto c = Client::create(o);
-  if (!c) {
-    ADD_FAILURE() << c.status().toString();
-    std::abort();
-  }
-  return std::move(c).value();
-}
-
-hppm::common::PlannerOptions fixedOptions() {
-  hppm::common::PlannerOptions o;
-  o.deadline_ms = 20000.0;  // the same budget for the server and the local run
-  return o;
-}
-
-// The in-process core on the same query: what `hppm plan --local` computes.
-std::vector<PlanResult> planLocally(const hppm::common::Map& map,
-                                    const std::vector<hppm::common::Query>& queries) {
-  auto prepared = hppm::common::PreparedMap::build(map);
-  EXPECT_TRUE(prepared.isOk()) << prepared.status().toString();
-  std::vector<PlanResult> out;
-  if (!prepared) return out;
-  hppm::common::InlineExecutor inline_exec;
-  for (const auto& q : queries) {
-    const auto options = fixedOptions();
-    const hppm::common::StopCondition stop(
-        hppm::common::StopCondition::deadlineAfter(std::chrono::steady_clock::now(),
-                                                   options.deadline_ms),
-        {});
-    out.push_back(
-        hppm::common::plan(*prepared.value(), {q.start, q.goal, options}, stop, inline_exec));
-  }
-  return out;
-}
 
 hppm::test::ServerOptions serverOptions(std::uint32_t domain, std::vector<std::string> args,
                                         bool no_maps) {
@@ -91,16 +41,6 @@ hppm::test::ServerOptions serverOptions(std::uint32_t domain, std::vector<std::s
   o.config = profile.substr(0, profile.rfind('/')) + "/hppmd.json";
   if (no_maps) o.maps.clear();
   return o;
-}
-
-template <typename Pred>
-bool eventually(Pred pred, std::chrono::milliseconds limit) {
-  const auto end = std::chrono::steady_clock::now() + limit;
-  while (std::chrono::steady_clock::now() < end) {
-    if (pred()) return true;
-    std::this_thread::sleep_for(5ms);
-  }
-  return pred();
 }
 
 }  // namespace

@@ -22,6 +22,7 @@
 #include <thread>
 #include <vector>
 
+#include "client_support.hpp"
 #include "hppm/client/client.hpp"
 #include "server_process.hpp"
 
@@ -29,25 +30,13 @@ using namespace std::chrono_literals;
 using hppm::client::Client;
 using hppm::common::Map;
 using hppm::common::StatusCode;
+using hppm::test::envOr;
 
 namespace {
 
-std::uint64_t envOr(const char* name, std::uint64_t fallback) {
-  const char* v = std::getenv(name);
-  if (v == nullptr || *v == '\0') return fallback;
-  return std::strtoull(v, nullptr, 10);
-}
-
+// Requests in these tests fail within 20 s (a server restart is part of the tests).
 Client makeClient(std::uint32_t domain) {
-  hppm::client::ClientOptions o;
-  o.domain_id = domain;
-  o.default_timeout = 20s;
-  auto c = Client::create(o);
-  if (!c) {
-    ADD_FAILURE() << c.status().toString();
-    std::abort();
-  }
-  return std::move(c).value();
+  return hppm::test::makeClient(domain, {}, 20s);
 }
 
 bool sameMap(const Map& a, const Map& b) {

@@ -16,6 +16,7 @@
 #include <string>
 #include <thread>
 
+#include "cli_run.hpp"
 #include "hppm/dds/entities.hpp"
 #include "server_process.hpp"
 
@@ -34,24 +35,16 @@ std::string secureUri() {
          "/config/security/cyclonedds-secure.xml";
 }
 
-struct CliRun {
-  int code = -1;
-  std::string out;
-};
+using hppm::test::CliRun;
 
-// Runs the CLI as `identity` on the secured domain (stdout+stderr).
+// Runs the CLI as `identity` on the secured domain; out holds stdout then stderr (the checks
+// look for messages of either).
 CliRun cli(const std::string& identity, const std::string& args) {
-  const std::string cmd = "env CYCLONEDDS_URI='" + secureUri() + "' HPPM_SECURITY_DIR='" +
-                          pkiDir() + "' HPPM_IDENTITY=" + identity + " timeout 60 " +
-                          HPPM_CLI_PATH + " --domain " + std::to_string(kDomain) + " " + args +
-                          " 2>&1";
-  CliRun r;
-  FILE* p = ::popen(cmd.c_str(), "r");
-  if (p == nullptr) return r;
-  char buf[4096];
-  while (std::fgets(buf, sizeof buf, p) != nullptr) r.out += buf;
-  const int st = ::pclose(p);
-  r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  const std::string env = "env CYCLONEDDS_URI=" + hppm::test::shellQuote(secureUri()) +
+                          " HPPM_SECURITY_DIR=" + hppm::test::shellQuote(pkiDir()) +
+                          " HPPM_IDENTITY=" + identity + " timeout 60 ";
+  CliRun r = hppm::test::runHppmLine("--domain " + std::to_string(kDomain) + " " + args, env);
+  r.out += r.err;
   return r;
 }
 

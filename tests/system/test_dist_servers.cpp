@@ -34,6 +34,8 @@
 #include <thread>
 #include <vector>
 
+#include "cli_run.hpp"
+#include "client_support.hpp"
 #include "hppm/client/client.hpp"
 #include "hppm/common/map_io.hpp"
 #include "hppm/common/path_validator.hpp"
@@ -48,67 +50,17 @@ using hppm::client::PlanQuery;
 using hppm::common::PlanResult;
 using hppm::common::StatusCode;
 using Clock = std::chrono::steady_clock;
+using hppm::test::CliRun;
+using hppm::test::envOr;
+using hppm::test::eventually;
+using hppm::test::fixedOptions;
+using hppm::test::kSampleMaps;
+using hppm::test::loadMap;
+using hppm::test::loadQueries;
+using hppm::test::makeClient;
+using hppm::test::planLocally;
 
 namespace {
-
-const std::string kMaps = std::string(HPPM_TEST_DATA_DIR) + "/maps/";
-
-std::size_t envOr(const char* name, std::size_t fallback) {
-  const char* v = std::getenv(name);
-  return (v != nullptr && *v != '\0') ? std::strtoull(v, nullptr, 10) : fallback;
-}
-
-hppm::common::Map loadMap(const std::string& name) {
-  auto m = hppm::common::loadMapFile(kMaps + name + ".map.json");
-  if (!m) {
-    ADD_FAILURE() << m.status().toString();
-    return {};
-  }
-  return m.value();
-}
-
-std::vector<hppm::common::Query> loadQueries(const std::string& name) {
-  auto q = hppm::common::loadQueriesFile(kMaps + name + ".queries.json");
-  if (!q) {
-    ADD_FAILURE() << q.status().toString();
-    return {};
-  }
-  return q.value().queries;
-}
-
-hppm::common::PlannerOptions fixedOptions() {
-  hppm::common::PlannerOptions o;
-  o.deadline_ms = 20000.0;  // the same budget for the servers and the local run
-  return o;
-}
-
-std::vector<PlanResult> planLocally(const hppm::common::Map& map,
-                                    const std::vector<hppm::common::Query>& queries) {
-  auto prepared = hppm::common::PreparedMap::build(map);
-  EXPECT_TRUE(prepared.isOk()) << prepared.status().toString();
-  std::vector<PlanResult> out;
-  if (!prepared) return out;
-  hppm::common::InlineExecutor inline_exec;
-  for (const auto& q : queries) {
-    const auto options = fixedOptions();
-    const hppm::common::StopCondition stop(
-        hppm::common::StopCondition::deadlineAfter(Clock::now(), options.deadline_ms), {});
-    out.push_back(
-        hppm::common::plan(*prepared.value(), {q.start, q.goal, options}, stop, inline_exec));
-  }
-  return out;
-}
-
-Client makeClient(std::uint32_t domain, hppm::client::ClientOptions o = {}) {
-  o.domain_id = domain;
-  o.default_timeout = 30s;
-  auto c = Client::create(std::move(o));
-  if (!c) {
-    ADD_FAILURE() << c.status().toString();
-    std::abort();
-  }
-  return std::move(c).value();
-}
 
 hppm::test::ServerOptions serverOptions(std::uint32_t domain, const std::string& id,
                                         std::vector<std::string> extra = {}) {
@@ -117,16 +69,6 @@ hppm::test::ServerOptions serverOptions(std::uint32_t domain, const std::string&
   o.args = {"--server-id", id, "--workers", "1", "--queue-capacity", "1000"};
   o.args.insert(o.args.end(), extra.begin(), extra.end());
   return o;
-}
-
-template <typename Pred>
-bool eventually(Pred pred, std::chrono::milliseconds limit) {
-  const auto end = Clock::now() + limit;
-  while (Clock::now() < end) {
-    if (pred()) return true;
-    std::this_thread::sleep_for(5ms);
-  }
-  return pred();
 }
 
 // Waits until the client sees `n` servers that hold `map_id` (any version when 0).
@@ -376,7 +318,9 @@ TEST(MultiServer, UploadGetsOneVersionOnEveryServerAndLateServerServesIt) {
   ASSERT_TRUE(seesServersHolding(watcher, 3, "shared/m", v3.value()));
   for (const auto& s : watcher.servers()) {
     for (const auto& h : s.maps) {
-      if (h.id == "shared/m") EXPECT_EQ(h.digest, digest) << s.server_id;
+      if (h.id == "shared/m") {
+        EXPECT_EQ(h.digest, digest) << s.server_id;
+      }
     }
   }
   EXPECT_EQ(a.stop(), 0);
@@ -532,7 +476,7 @@ TEST(ClientDefence, CheckCost) {
 }
 
 // Throughput with 1, 2 and 3 servers on this machine (by hand, not in CI):
-//   netns-run build/tests/system/test_system_dist --gtest_also_run_disabled_tests \
+//   netns-run build/tests/system/test_system_dist --gtest_also_run_disabled_tests
 //     --gtest_filter='*Throughput*'
 // The same 2 cores serve every configuration: 1 server x 2 workers, 2 x 1, 3 x 1 (three
 // worker threads on two cores). 8 clients x HPPM_DIST_REQUESTS requests on paper-200-s1,
@@ -595,22 +539,9 @@ TEST(MultiServer, DISABLED_Throughput) {
 
 namespace {
 
-struct CliRun {
-  int code = -1;
-  std::string out;  // stdout only (stderr goes to the test log)
-};
-
+// `hppm ARGS` under a 60 s timeout.
 CliRun runCli(const std::string& args) {
-  CliRun r;
-  const std::string cmd = std::string("timeout 60 ") + HPPM_CLI_PATH + " " + args;
-  FILE* p = ::popen(cmd.c_str(), "r");
-  if (p == nullptr) return r;
-  char buf[4096];
-  std::size_t n = 0;
-  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
-  const int st = ::pclose(p);
-  r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
+  return hppm::test::runHppmLine(args, "timeout 60 ");
 }
 
 }  // namespace

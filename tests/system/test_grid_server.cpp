@@ -10,6 +10,7 @@
 #include <fstream>
 #include <string>
 
+#include "client_support.hpp"
 #include "hppm/client/client.hpp"
 #include "hppm/common/grid_check.hpp"
 #include "hppm/common/grid_import.hpp"
@@ -44,18 +45,6 @@ struct Folder {
     fs::remove_all(dir, ec);
   }
 };
-
-client::Client makeClient(std::uint32_t domain) {
-  client::ClientOptions o;
-  o.domain_id = domain;
-  o.default_timeout = 30s;
-  auto c = client::Client::create(o);
-  if (!c) {
-    ADD_FAILURE() << c.status().toString();
-    std::abort();
-  }
-  return std::move(c).value();
-}
 
 TEST(GridDaemon, LoadsGridFilesLogsSkippedOnesAndChecksPathsOnTheGrid) {
   Folder folder;

@@ -52,7 +52,9 @@ TEST(Hardening, UploadsOverTheMapMemoryBudgetAreRefusedPrecisely) {
   std::ofstream(config) << R"({"max_map_memory_mib": 8})";
   ServerProcess server({.domain = 85, .config = config, .maps = ""});
   ASSERT_TRUE(server.start()) << server.error();
-  auto created = client::Client::create({.domain_id = 85});
+  client::ClientOptions options;
+  options.domain_id = 85;
+  auto created = client::Client::create(options);
   ASSERT_TRUE(created) << created.status().toString();
   client::Client& c = created.value();
   ASSERT_TRUE(c.connect(std::chrono::seconds(20)));

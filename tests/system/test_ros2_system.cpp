@@ -13,6 +13,7 @@
 #include <optional>
 #include <string>
 
+#include "eventually.hpp"
 #include "hppm/common/grid_check.hpp"
 #include "hppm/common/grid_import.hpp"
 #include "hppm/dds/entities.hpp"
@@ -109,17 +110,6 @@ std::string awaitFailure(std::uint32_t domain, const std::string& needle,
     std::this_thread::sleep_for(5ms);
   }
   return "(not found; last: \"" + last + "\")";
-}
-
-// Waits until `pred()` holds, at most `limit` (a failure bound, not a timing assertion).
-template <typename Pred>
-bool eventually(Pred pred, std::chrono::milliseconds limit = 30s) {
-  const auto end = std::chrono::steady_clock::now() + limit;
-  while (std::chrono::steady_clock::now() < end) {
-    if (pred()) return true;
-    std::this_thread::sleep_for(5ms);
-  }
-  return pred();
 }
 
 double yaw(double qz, double qw) {
