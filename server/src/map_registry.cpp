@@ -35,36 +35,41 @@ std::string mib(std::uint64_t bytes) {
 
 }  // namespace
 
-common::Result<MapVersion> MapRegistry::add(common::Map map, std::uint32_t version) {
+common::Status MapRegistry::admissible(const common::Map& map, const std::string& origin) const {
   // The map's name is its id: the one map-id rule, for uploads, preloaded files and ROS maps.
   if (Status s = common::validateMapId(map.name, "name", StatusCode::InvalidMap); !s) return s;
   if (map.circles.size() > max_circles_) {
-    return Status{StatusCode::RequestTooLarge, "circles: at most " + std::to_string(max_circles_) +
-                                                   " allowed (got " +
-                                                   std::to_string(map.circles.size()) + ")"};
+    return Status{StatusCode::RequestTooLarge,
+                  "circles: " + origin + " " + std::to_string(map.circles.size()) +
+                      " circles, at most " + std::to_string(max_circles_) +
+                      " allowed (limits.max_circles)"};
   }
-  std::string id = map.name;
+  return {};
+}
+
+common::Result<MapRegistry::Held> MapRegistry::prepare(common::Map map) const {
+  if (Status s = admissible(map, "the map has"); !s) return s;
   // The version's bytes: the circles and name it arrived with (moved into the PreparedMap)
   // plus everything preparing it allocated and kept.
   const std::size_t given = map.circles.capacity() * sizeof(common::Circle) + map.name.capacity();
   const AllocationMeter meter;
   auto prepared = common::PreparedMap::build(std::move(map));
   if (!prepared) return prepared.status();
-  const std::size_t bytes = given + meter.retained();
-  return store(std::move(id), Held{prepared.value(), nullptr, bytes}, version);
+  return Held{prepared.value(), nullptr, given + meter.retained()};
+}
+
+common::Result<MapVersion> MapRegistry::add(common::Map map, std::uint32_t version) {
+  std::string id = map.name;
+  auto held = prepare(std::move(map));
+  if (!held) return held.status();
+  return store(std::move(id), std::move(held).value(), version);
 }
 
 common::Result<MapVersion> MapRegistry::addGrid(std::shared_ptr<const common::GridMap> grid,
                                                 std::uint32_t version, std::size_t bytes) {
   if (!grid) return Status{StatusCode::InvalidMap, "grid: no grid map given"};
   const common::Map& map = grid->prepared().map();
-  if (Status s = common::validateMapId(map.name, "name", StatusCode::InvalidMap); !s) return s;
-  if (map.circles.size() > max_circles_) {
-    return Status{StatusCode::RequestTooLarge,
-                  "circles: the grid converts to " + std::to_string(map.circles.size()) +
-                      " circles, at most " + std::to_string(max_circles_) +
-                      " allowed (limits.max_circles)"};
-  }
+  if (Status s = admissible(map, "the grid converts to"); !s) return s;
   if (bytes == 0) {
     // Not measured by the caller: the cells, and for each circle the circle itself, its grown
     // copy, its normalised copy and the index cells (~4 circles' worth).
@@ -132,18 +137,10 @@ common::Result<MapVersion> MapRegistry::store(std::string id, Held held, std::ui
 }
 
 common::Result<MapVersion> MapRegistry::replace(common::Map map, std::uint32_t version) {
-  if (Status s = common::validateMapId(map.name, "name", StatusCode::InvalidMap); !s) return s;
-  if (map.circles.size() > max_circles_) {
-    return Status{StatusCode::RequestTooLarge, "circles: at most " + std::to_string(max_circles_) +
-                                                   " allowed (got " +
-                                                   std::to_string(map.circles.size()) + ")"};
-  }
   std::string id = map.name;
-  const std::size_t given = map.circles.capacity() * sizeof(common::Circle) + map.name.capacity();
-  const AllocationMeter meter;
-  auto prepared = common::PreparedMap::build(std::move(map));
+  auto prepared = prepare(std::move(map));
   if (!prepared) return prepared.status();
-  const std::size_t bytes = given + meter.retained();
+  const std::size_t bytes = prepared.value().bytes;
   std::lock_guard lock(mutex_);
   auto it = maps_.find(id);
   if (it == maps_.end() || it->second.count(version) == 0) {
@@ -158,8 +155,8 @@ common::Result<MapVersion> MapRegistry::replace(common::Map map, std::uint32_t v
                                                  mib(max_bytes_) + " (max_map_memory_mib)"};
   }
   held_bytes_ = after;
-  old = Held{prepared.value(), nullptr, bytes};
-  return MapVersion{id, version, prepared.value(), nullptr, bytes};
+  old = std::move(prepared).value();
+  return MapVersion{id, version, old.map, nullptr, bytes};
 }
 
 common::Result<MapVersion> MapRegistry::find(const std::string& id, std::uint32_t version) const {

@@ -55,6 +55,16 @@ void fillQos(const EndpointSpec& spec, bool writer, dds_qos_t* q) {
   }
 }
 
+// Creates `spec`'s topic with M's type into `entities`.
+template <typename M>
+Status openTopic(const dds::Participant& participant, const EndpointSpec& spec,
+                 dds::EndpointEntities& entities) {
+  return entities.adoptTopic(
+      dds_create_topic(participant.handle(), detail::WireTraits<M>::descriptor(),
+                       spec.topic.c_str(), nullptr, nullptr),
+      "dds_create_topic \"" + spec.topic + "\"");
+}
+
 }  // namespace
 
 std::array<std::uint8_t, 16> participantGuid(const dds::Participant& participant) {
@@ -69,13 +79,7 @@ common::Result<Reader<M>> Reader<M>::create(const dds::Participant& participant,
   Reader r;
   Qos qos;
   fillQos(spec, false, qos.q);
-  if (Status s = r.entities_.adoptTopic(
-          dds_create_topic(participant.handle(), detail::WireTraits<M>::descriptor(),
-                           spec.topic.c_str(), nullptr, nullptr),
-          "dds_create_topic \"" + spec.topic + "\"");
-      !s) {
-    return s;
-  }
+  if (Status s = openTopic<M>(participant, spec, r.entities_); !s) return s;
   if (Status s = r.entities_.createReader(participant.handle(), qos.q); !s) return s;
   return r;
 }
@@ -117,13 +121,7 @@ common::Result<Writer<M>> Writer<M>::create(const dds::Participant& participant,
   Writer w;
   Qos qos;
   fillQos(spec, true, qos.q);
-  if (Status s = w.entities_.adoptTopic(
-          dds_create_topic(participant.handle(), detail::WireTraits<M>::descriptor(),
-                           spec.topic.c_str(), nullptr, nullptr),
-          "dds_create_topic \"" + spec.topic + "\"");
-      !s) {
-    return s;
-  }
+  if (Status s = openTopic<M>(participant, spec, w.entities_); !s) return s;
   if (Status s = w.entities_.createWriter(participant.handle(), qos.q); !s) return s;
   return w;
 }

@@ -101,6 +101,10 @@ class MapRegistry {
     std::size_t bytes = 0;
   };
   common::Result<MapVersion> store(std::string id, Held held, std::uint32_t version);
+  /// The id rule and the circle limit; `what` names the circles' origin in the message.
+  common::Status admissible(const common::Map& map, const std::string& origin) const;
+  /// Validates and prepares `map`, measuring what the version holds.
+  common::Result<Held> prepare(common::Map map) const;
 
   mutable std::mutex mutex_;
   // id -> version -> map (std::map keeps versions ordered: rbegin() is the newest).
