@@ -107,7 +107,46 @@ Sums sumCircles(const double* __restrict cx, const double* __restrict cy,
   }
   return s;
 }
+// The wall terms of eq. 15-16 for walls [0, n) (n a multiple of 4), four at a time, all with
+// exponent eta: per wall the very operations of the scalar loop in evaluate() (the same
+// order, so the same doubles in every lane). Out: R (eq. 16), p / (2R) and its x / y
+// derivative terms, per wall.
+HPPM_FIELD_CLONES
+void wallTerms(const double* __restrict wcx, const double* __restrict wcy,
+               const double* __restrict wia, const double* __restrict wib,
+               const double* __restrict whp, std::size_t n, int eta, double x, double y,
+               double* __restrict r_out, double* __restrict t_out, double* __restrict gx_out,
+               double* __restrict gy_out) noexcept {
+  const V4 vx = {x, x, x, x};
+  const V4 vy = {y, y, y, y};
+  const V4 one = {1.0, 1.0, 1.0, 1.0};
+  const double d = 2.0 * eta;
+  const V4 vd = {d, d, d, d};
+  for (std::size_t i = 0; i < n; i += 4) {
+    const V4 ia = load4(wia + i), ib = load4(wib + i);
+    const V4 u = (vx - load4(wcx + i)) * ia;
+    const V4 v = (vy - load4(wcy + i)) * ib;
+    const V4 u2 = u * u, v2 = v * v;
+    V4 pwu = one, pwv = one;  // u2^(eta - 1), v2^(eta - 1)
+    for (int k = 1; k < eta; ++k) {
+      pwu *= u2;
+      pwv *= v2;
+    }
+    const V4 pu = pwu * u2, pv = pwv * v2;
+    const V4 du = vd * pwu * u, dv = vd * pwv * v;  // 2 eta u^(2 eta - 1)
+    const V4 r = pu + pv - one;                     // eq. 16
+    const V4 inv = one / r;
+    const V4 t = load4(whp + i) * inv;  // eq. 15 outside the wall: p / (2R)
+    const V4 gx = t * inv * du * ia;
+    const V4 gy = t * inv * dv * ib;
+    std::memcpy(r_out + i, &r, sizeof r);
+    std::memcpy(t_out + i, &t, sizeof t);
+    std::memcpy(gx_out + i, &gx, sizeof gx);
+    std::memcpy(gy_out + i, &gy, sizeof gy);
+  }
+}
 #pragma GCC diagnostic pop
+#define HPPM_FIELD_WALL_SIMD 1
 #else
 Sums sumCircles(const double* __restrict cx, const double* __restrict cy,
                 const double* __restrict r2, const double* __restrict p, std::size_t n, double x,
@@ -202,14 +241,29 @@ void ObstacleField::build(std::shared_ptr<const detail::CircleGrid> circle_grid)
     max_y = std::max(max_y, c.y + c.r);
   }
   wall_terms_.clear();
+  wcx_.clear();
+  wcy_.clear();
+  wia_.clear();
+  wib_.clear();
+  whp_.clear();
+  wall_eta_ = walls_.empty() ? 0 : std::max(1, walls_.front().eta);
   for (const SuperellipseWall& w : walls_) {
     wall_terms_.push_back(
         {w.centre.x, w.centre.y, 1.0 / w.alpha, 1.0 / w.beta, 0.5 * w.p, std::max(1, w.eta)});
+    const WallTerm& t = wall_terms_.back();
+    if (t.eta != wall_eta_) wall_eta_ = 0;
+    wcx_.push_back(t.cx);
+    wcy_.push_back(t.cy);
+    wia_.push_back(t.inv_alpha);
+    wib_.push_back(t.inv_beta);
+    whp_.push_back(t.half_p);
     min_x = std::min(min_x, w.centre.x - w.alpha);
     max_x = std::max(max_x, w.centre.x + w.alpha);
     min_y = std::min(min_y, w.centre.y - w.beta);
     max_y = std::max(max_y, w.centre.y + w.beta);
   }
+  const std::size_t wall_padded = (walls_.size() + 3) / 4 * 4;
+  for (std::vector<double>* v : {&wcx_, &wcy_, &wia_, &wib_, &whp_}) v->resize(wall_padded, 0.0);
   if (min_x > max_x) {
     extent_ = Bounds{};
   } else {
@@ -229,6 +283,24 @@ FieldSample ObstacleField::evaluate(double x, double y) const noexcept {
   out.wx = s.wx;
   out.wy = s.wy;
   out.min_c = s.min_c;
+#if defined(HPPM_FIELD_WALL_SIMD)
+  constexpr std::size_t kMaxSimdWalls = 16;
+  if (wall_eta_ > 0 && wcx_.size() <= kMaxSimdWalls) {
+    double r[kMaxSimdWalls], t[kMaxSimdWalls], gx[kMaxSimdWalls], gy[kMaxSimdWalls];
+    wallTerms(wcx_.data(), wcy_.data(), wia_.data(), wib_.data(), whp_.data(), wcx_.size(),
+              wall_eta_, x, y, r, t, gx, gy);
+    for (std::size_t k = 0; k < wall_terms_.size(); ++k) {
+      out.w += t[k];
+      out.wx -= gx[k];
+      out.wy -= gy[k];
+      out.min_c = (r[k] < out.min_c || r[k] != r[k]) ? r[k] : out.min_c;
+    }
+    if (!std::isfinite(out.w) || !std::isfinite(out.wx) || !std::isfinite(out.wy)) {
+      out.min_c = std::min(out.min_c, 0.0);
+    }
+    return out;
+  }
+#endif
   for (const WallTerm& wall : wall_terms_) {
     double pu, du, pv, dv;
     evenPower((x - wall.cx) * wall.inv_alpha, wall.eta, pu, du);

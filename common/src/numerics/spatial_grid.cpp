@@ -43,6 +43,7 @@ CircleGrid::CircleGrid(std::span<const Circle> circles, double pad) : pad_(std::
     x_[i] = c.x;
     y_[i] = c.y;
     r_[i] = c.r;
+    magnitude_ = std::max(magnitude_, std::abs(c.x) + std::abs(c.y) + std::abs(c.r));
     const double rp = c.r + pad_;
     min_x = std::min(min_x, c.x - rp);
     min_y = std::min(min_y, c.y - rp);
@@ -125,6 +126,24 @@ bool CircleGrid::hitsSegment(std::uint32_t i, Vec2 a, Vec2 b, double clearance) 
   return segmentDistanceSquared(a, b, {x_[i], y_[i]}) <= r * r;
 }
 
+// The line test of misses(): |cross(b - a, c - a)| / |b - a| is the distance of c from the
+// line through a and b, a lower bound of its distance from the segment. hitsSegment's
+// arithmetic (segmentDistanceSquared) errs by a few ulps of the coordinates' magnitude; the
+// margin, 1e-9 of the magnitudes involved, dwarfs that and the cross product's own rounding,
+// so a circle rejected here is one hitsSegment finds clear of the segment too.
+CircleGrid::LineReject CircleGrid::lineReject(Vec2 a, Vec2 b, double clearance) const noexcept {
+  LineReject l;
+  l.ax = a.x;
+  l.ay = a.y;
+  l.dx = b.x - a.x;
+  l.dy = b.y - a.y;
+  l.len = std::sqrt(l.dx * l.dx + l.dy * l.dy);
+  l.clearance = clearance;
+  l.margin = 1e-9 * (std::abs(a.x) + std::abs(a.y) + std::abs(b.x) + std::abs(b.y) + magnitude_ +
+                     std::abs(clearance));
+  return l;
+}
+
 // Visits every cell the segment passes through (column by column: the segment's y-range
 // inside each column's x-slab, widened by a tiny margin against rounding).
 template <typename Visit>
@@ -164,10 +183,12 @@ void CircleGrid::forEachCellOnSegment(Vec2 a, Vec2 b, Visit&& visit) const noexc
 std::ptrdiff_t CircleGrid::firstHitBySegment(Vec2 a, Vec2 b, double clearance) const noexcept {
   std::ptrdiff_t best = -1;
   if (x_.empty()) return best;
+  const LineReject line = lineReject(a, b, clearance);
   forEachCellOnSegment(a, b, [&](std::size_t c) {
     for (std::uint32_t k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
       const std::uint32_t idx = items_[k];
-      if ((best < 0 || idx < best) && hitsSegment(idx, a, b, clearance)) best = idx;
+      if ((best < 0 || idx < best) && !misses(line, idx) && hitsSegment(idx, a, b, clearance))
+        best = idx;
     }
     return true;
   });
@@ -177,9 +198,11 @@ std::ptrdiff_t CircleGrid::firstHitBySegment(Vec2 a, Vec2 b, double clearance) c
 bool CircleGrid::segmentFree(Vec2 a, Vec2 b, double clearance) const noexcept {
   if (x_.empty()) return true;
   bool free = true;
+  const LineReject line = lineReject(a, b, clearance);
   forEachCellOnSegment(a, b, [&](std::size_t c) {
     for (std::uint32_t k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
-      if (hitsSegment(items_[k], a, b, clearance)) {
+      const std::uint32_t idx = items_[k];
+      if (!misses(line, idx) && hitsSegment(idx, a, b, clearance)) {
         free = false;
         return false;
       }

@@ -6,6 +6,7 @@
 // over its own circle set for its chord test. The final path check does not use it: it has
 // its own index (validation/disk_index.hpp).
 
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <memory>
@@ -78,9 +79,22 @@ class CircleGrid {
   template <typename Visit>
   void forEachCellOnSegment(Vec2 a, Vec2 b, Visit&& visit) const noexcept;
   bool hitsSegment(std::uint32_t i, Vec2 a, Vec2 b, double clearance) const noexcept;
+  /// A conservative pre-test of hitsSegment for one segment: `misses(i)` true only when circle
+  /// i's distance from the segment's LINE exceeds its radius by a margin far above the
+  /// rounding of hitsSegment's own arithmetic, so hitsSegment would say false too (the same
+  /// answer bit for bit, at a fraction of the cost; NaN never rejects).
+  struct LineReject {
+    double ax, ay, dx, dy, len, margin, clearance;
+  };
+  LineReject lineReject(Vec2 a, Vec2 b, double clearance) const noexcept;
+  bool misses(const LineReject& l, std::uint32_t i) const noexcept {
+    const double cr = l.dx * (y_[i] - l.ay) - l.dy * (x_[i] - l.ax);
+    return std::abs(cr) > (std::abs(r_[i] + l.clearance) + l.margin) * l.len;
+  }
   bool containsPoint(std::uint32_t i, Vec2 p, double clearance) const noexcept;
 
   std::vector<double> x_, y_, r_;
+  double magnitude_ = 0.0;  // max |x| + |y| + |r| over the circles (LineReject's margin)
   double pad_ = 0.0;
   double origin_x_ = 0.0, origin_y_ = 0.0, inv_cell_ = 1.0, cell_ = 1.0;
   int nx_ = 0, ny_ = 0;

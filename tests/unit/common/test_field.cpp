@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
 #include <vector>
 
@@ -132,6 +133,109 @@ TEST(Field, SegmentFreeMatchesBruteForce) {
     }
     ASSERT_EQ(f.segmentFree(a, b), first < 0) << k;
     ASSERT_EQ(grid.firstHitBySegment(a, b), first) << k;
+  }
+}
+
+// The grid's line pre-test (CircleGrid::misses) must never reject a circle the exact test
+// would call hit: segments grazing circles at distance r (1 +- a few ulps ... 1e-6), with and
+// without clearance, near the origin and far from it, against a brute force over every circle.
+TEST(Field, SegmentPreTestNeverRejectsAGrazingHit) {
+  std::mt19937_64 rng(23);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  int hits = 0, misses = 0;
+  for (const double offset : {0.0, 1000.0, -3.5e4}) {
+    std::vector<Circle> circles;
+    for (int i = 0; i < 200; ++i) {
+      circles.push_back({offset + u(rng), offset + u(rng), 0.001 + 0.03 * u(rng)});
+    }
+    for (const double clearance : {0.0, 0.004}) {
+      detail::CircleGrid grid(circles, clearance);
+      for (int k = 0; k < 4000; ++k) {
+        const Circle& c = circles[static_cast<std::size_t>(k) % circles.size()];
+        const double rr = c.r + clearance;
+        const double ang = 6.283185307179586 * u(rng);
+        const Vec2 n{std::cos(ang), std::sin(ang)};
+        const Vec2 t{-n.y, n.x};
+        // Tangent point at distance rr (1 + rel) from the centre, rel from -1e-6 to 1e-6 on a
+        // log scale, down to exact grazing.
+        const double mag = std::pow(10.0, -6.0 - 10.0 * u(rng));
+        const double rel = k % 5 == 0 ? 0.0 : (k % 2 == 0 ? mag : -mag);
+        const Vec2 foot{c.x + rr * (1.0 + rel) * n.x, c.y + rr * (1.0 + rel) * n.y};
+        const double s0 = 0.3 * u(rng), s1 = 0.3 * u(rng);
+        const Vec2 a = foot - s0 * t, b = foot + s1 * t;
+        bool brute_free = true;
+        std::ptrdiff_t first = -1;
+        for (std::size_t i = 0; i < circles.size(); ++i) {
+          const Circle& o = circles[i];
+          const double ro = o.r + clearance;
+          if (detail::segmentDistanceSquared(a, b, {o.x, o.y}) <= ro * ro) {
+            brute_free = false;
+            first = static_cast<std::ptrdiff_t>(i);
+            break;
+          }
+        }
+        ASSERT_EQ(grid.segmentFree(a, b, clearance), brute_free)
+            << "offset " << offset << " clearance " << clearance << " k " << k;
+        ASSERT_EQ(grid.firstHitBySegment(a, b, clearance), first) << k;
+        (brute_free ? misses : hits)++;
+      }
+    }
+  }
+  // Both outcomes occur often: the test looks at the boundary from both sides.
+  EXPECT_GT(hits, 3000);
+  EXPECT_GT(misses, 1000);
+}
+
+// Walls of one exponent are evaluated four at a time (field.cpp wallTerms); the sums must be
+// the scalar loop's doubles exactly: eq. 16's R and eq. 15's p / (2R) per wall, summed in
+// wall order.
+TEST(Field, WallTermsFourAtATimeAreTheScalarSumsBitForBit) {
+  const Bounds rect{{0.0, 0.0}, {1.0, 0.8}};
+  std::vector<SuperellipseWall> walls = detail::legWalls(rect, {0.1, 0.2}, {0.9, 0.6}, {});
+  for (const SuperellipseWall& w : detail::legWalls(rect, {0.1, 0.7}, {0.8, 0.1}, {0.03, 0.02})) {
+    walls.push_back(w);
+  }
+  ASSERT_GE(walls.size(), 7u);
+  // 1, 3, 6, 7: padding lanes exercised; 4: none.
+  for (std::size_t count : {std::size_t{1}, std::size_t{3}, std::size_t{4}, std::size_t{6},
+                            std::size_t{7}, walls.size()}) {
+    const std::vector<SuperellipseWall> ws(walls.begin(), walls.begin() + count);
+    ObstacleField f({}, {}, ws);
+    std::mt19937_64 rng(5);
+    std::uniform_real_distribution<double> u(-0.1, 1.1);
+    for (int k = 0; k < 500; ++k) {
+      const double x = u(rng), y = u(rng);
+      double w = 0.0, wx = 0.0, wy = 0.0, min_c = std::numeric_limits<double>::max();
+      for (const SuperellipseWall& wall : ws) {
+        const double ia = 1.0 / wall.alpha, ib = 1.0 / wall.beta, hp = 0.5 * wall.p;
+        auto even = [&](double v, double& value, double& derivative) {
+          const double v2 = v * v;
+          double pw = 1.0;
+          for (int e = 1; e < wall.eta; ++e) pw *= v2;
+          value = pw * v2;
+          derivative = 2.0 * wall.eta * pw * v;
+        };
+        double pu, du, pv, dv;
+        even((x - wall.centre.x) * ia, pu, du);
+        even((y - wall.centre.y) * ib, pv, dv);
+        const double r = pu + pv - 1.0;
+        const double inv = 1.0 / r;
+        const double t = hp * inv;
+        w += t;
+        wx -= t * inv * du * ia;
+        wy -= t * inv * dv * ib;
+        min_c = (r < min_c || r != r) ? r : min_c;
+      }
+      const FieldSample s = f.evaluate(x, y);
+      if (!std::isfinite(w) || !std::isfinite(wx) || !std::isfinite(wy)) {
+        EXPECT_TRUE(s.blocked());
+        continue;
+      }
+      EXPECT_EQ(s.w, w) << count << " walls at " << x << ", " << y;
+      EXPECT_EQ(s.wx, wx);
+      EXPECT_EQ(s.wy, wy);
+      EXPECT_EQ(s.min_c, min_c);
+    }
   }
 }
 

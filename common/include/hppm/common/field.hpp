@@ -104,6 +104,11 @@ class ObstacleField {
     int eta;
   };
   std::vector<WallTerm> wall_terms_;
+  // The same walls in SoA, padded to a multiple of 4 (inert entries: centre at the origin,
+  // reciprocals 0, so R = -1 and p = 0; never summed), when every wall has the same eta
+  // (wall_eta_ > 0); evaluated four at a time, summed in wall order (the same doubles).
+  std::vector<double> wcx_, wcy_, wia_, wib_, whp_;
+  int wall_eta_ = 0;
   Bounds extent_;
   std::shared_ptr<const detail::CircleGrid> grid_;
 };
