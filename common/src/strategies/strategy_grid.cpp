@@ -510,6 +510,7 @@ struct SearchScratch {
   std::vector<std::uint32_t> stamp;  // == a search's open mark: g/parent valid; +1: closed
   std::vector<double> g;
   std::vector<std::int32_t> parent;
+  std::vector<std::uint32_t> pos;  // open cell's slot in the open list (valid while open)
   std::uint32_t generation = 0;
 
   /// A fresh pair of marks (open, open + 1) never used before on these arrays.
@@ -532,6 +533,7 @@ void fit(SearchScratch& s, std::size_t cells) {
     s.stamp.resize(cells, 0u);
     s.g.resize(cells);
     s.parent.resize(cells);
+    s.pos.resize(cells);
   }
 }
 
@@ -593,16 +595,62 @@ std::optional<Polyline> roadmapPath(const FreeSpaceGrid& grid, const CircleIndex
   std::vector<Entry> own_open;
   std::vector<Entry>& open = n <= kScratchMaxCells ? reused_open : own_open;
   open.clear();
-  const std::greater<> later;
-  auto push = [&](const Entry& e) {
-    open.push_back(e);
-    std::push_heap(open.begin(), open.end(), later);
+  // A binary heap with one entry per open cell (decrease-key through sc.pos) instead of
+  // pushing a duplicate per improvement: the greedy fine search re-opened cells so often
+  // that two of three pops were stale (narrow: 17k pops for 6k cells). The order is total,
+  // so the cells are closed in exactly the sequence the lazy heap closed them.
+  auto place = [&](std::size_t i, const Entry& e) {
+    open[i] = e;
+    sc.pos[e.c] = static_cast<std::uint32_t>(i);
+  };
+  auto siftDown = [&](std::size_t i, const Entry& e) {
+    const std::size_t size = open.size();
+    for (;;) {
+      const std::size_t l = 2 * i + 1;
+      if (l >= size) break;
+      const std::size_t best = l + 1 < size && open[l] > open[l + 1] ? l + 1 : l;
+      if (!(e > open[best])) break;
+      place(i, open[best]);
+      i = best;
+    }
+    place(i, e);
+  };
+  auto siftUp = [&](std::size_t i, const Entry& e) {
+    while (i > 0) {
+      const std::size_t up = (i - 1) / 2;
+      if (!(open[up] > e)) break;
+      place(i, open[up]);
+      i = up;
+    }
+    place(i, e);
+  };
+  // `queued`: the cell is open (has an entry), which e replaces (lower g).
+  auto push = [&](const Entry& e, bool queued) {
+    if (!queued) {
+      open.push_back(e);
+      siftUp(open.size() - 1, e);
+      return;
+    }
+    const std::size_t i = sc.pos[e.c];
+    if (i > 0 && open[(i - 1) / 2] > e) {
+      siftUp(i, e);
+    } else {
+      siftDown(i, e);
+    }
+  };
+  auto pop = [&]() {
+    const std::uint32_t top = open.front().c;
+    const Entry last = open.back();
+    open.pop_back();
+    if (!open.empty()) siftDown(0, last);
+    return top;
   };
   sc.stamp[s] = open_mark;
   sc.g[s] = 0.0;
   sc.parent[s] = -1;
   push({heuristic(static_cast<int>(s % nx), static_cast<int>(s / nx)), 0.0,
-        static_cast<std::uint32_t>(s)});
+        static_cast<std::uint32_t>(s)},
+       false);
   double step_cost[16];
   std::int64_t offset[16];
   for (int k = 0; k < 16; ++k) {
@@ -612,10 +660,7 @@ std::optional<Polyline> roadmapPath(const FreeSpaceGrid& grid, const CircleIndex
   std::size_t pops = 0;
   bool found = false;
   while (!open.empty()) {
-    const std::uint32_t c = open.front().c;
-    std::pop_heap(open.begin(), open.end(), later);
-    open.pop_back();
-    if (isClosed(c)) continue;
+    const std::uint32_t c = pop();
     sc.stamp[c] = closed_mark;
     if (memo.cache != nullptr) closed_cells.push_back(c);
     if (static_cast<std::int64_t>(c) == t) {
@@ -642,7 +687,8 @@ std::optional<Polyline> roadmapPath(const FreeSpaceGrid& grid, const CircleIndex
         sc.g[m] = ng;
         sc.parent[m] = static_cast<std::int32_t>(c);
         push({ng + heuristic_weight * heuristic(i + kMoves[k][0], j + kMoves[k][1]), ng,
-              static_cast<std::uint32_t>(m)});
+              static_cast<std::uint32_t>(m)},
+             st == open_mark);
       }
       continue;
     }
@@ -654,10 +700,11 @@ std::optional<Polyline> roadmapPath(const FreeSpaceGrid& grid, const CircleIndex
       const double ng = gc + step_cost[k];
       if (!(ng < gcost(m))) continue;
       if (!lat.edgeFree(i, j, k)) continue;
+      const bool queued = sc.stamp[m] == open_mark;
       sc.stamp[m] = open_mark;
       sc.g[m] = ng;
       sc.parent[m] = static_cast<std::int32_t>(c);
-      push({ng + heuristic_weight * heuristic(a, b), ng, static_cast<std::uint32_t>(m)});
+      push({ng + heuristic_weight * heuristic(a, b), ng, static_cast<std::uint32_t>(m)}, queued);
     }
   }
   if (!found) {
