@@ -3,7 +3,6 @@ hppm_add_test(NAME test_cli LABEL integration
   SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_cli.cpp
   LIBS hppm::common nlohmann_json::nlohmann_json)
 target_compile_definitions(test_cli PRIVATE HPPM_CLI_PATH="$<TARGET_FILE:hppm_cli>")
-target_include_directories(test_cli PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
 add_dependencies(test_cli hppm_cli)
 include(${CMAKE_CURRENT_SOURCE_DIR}/consumer_test.cmake)  # install/export consumer test (client work)
 # The shared real maps (tests/data/maps/real/): conversion proofs and grid-checked plans
@@ -17,5 +16,4 @@ hppm_add_test(NAME test_cli_grid LABEL integration
   SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_cli_grid.cpp
   LIBS hppm::common nlohmann_json::nlohmann_json)
 target_compile_definitions(test_cli_grid PRIVATE HPPM_CLI_PATH="$<TARGET_FILE:hppm_cli>")
-target_include_directories(test_cli_grid PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
 add_dependencies(test_cli_grid hppm_cli)

@@ -2,28 +2,21 @@
 # per test, loopback profile only. Label "system".
 #
 # hppm_add_system_test(NAME n SOURCES ... [LIBS ...])
-#   Like hppm_add_test, plus: CYCLONEDDS_URI=file://${HPPM_LOOPBACK_PROFILE} in the test
-#   environment, HPPMD_PATH / HPPM_LOOPBACK_PROFILE / HPPM_SYSTEST_LOG_DIR /
-#   HPPM_TEST_DATA_DIR compile definitions, and a build dependency on hppmd.
+#   hppm_add_test with LABEL system, DDS and a 120 s limit per test, plus HPPMD_PATH /
+#   HPPM_LOOPBACK_PROFILE / HPPM_SYSTEST_LOG_DIR / HPPM_SOURCE_DIR compile definitions and a
+#   build dependency on hppmd.
 #   Domain ids: server-driven tests 100-139, client-driven 140-199 (see server_process.hpp).
 function(hppm_add_system_test)
   cmake_parse_arguments(T "" "NAME" "SOURCES;LIBS" ${ARGN})
-  add_executable(${T_NAME} ${T_SOURCES})
-  target_link_libraries(${T_NAME} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main
-                                          Threads::Threads hppm_warnings)
-  target_include_directories(${T_NAME} PRIVATE ${CMAKE_CURRENT_FUNCTION_LIST_DIR}
-                                                ${PROJECT_SOURCE_DIR}/tests/support)
+  hppm_add_test(NAME ${T_NAME} LABEL system DDS TIMEOUT 120 SOURCES ${T_SOURCES}
+                LIBS ${T_LIBS} Threads::Threads)
+  target_include_directories(${T_NAME} PRIVATE ${CMAKE_CURRENT_FUNCTION_LIST_DIR})
   target_compile_definitions(${T_NAME} PRIVATE
     HPPMD_PATH="$<TARGET_FILE:hppmd>"
     HPPM_LOOPBACK_PROFILE="${HPPM_LOOPBACK_PROFILE}"
     HPPM_SYSTEST_LOG_DIR="${CMAKE_CURRENT_BINARY_DIR}"
-    HPPM_TEST_DATA_DIR="${HPPM_TEST_DATA_DIR}"
     HPPM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(${T_NAME} hppmd)
-  gtest_discover_tests(${T_NAME}
-    PROPERTIES LABELS system TIMEOUT 120
-               ENVIRONMENT "CYCLONEDDS_URI=file://${HPPM_LOOPBACK_PROFILE}"
-    DISCOVERY_TIMEOUT 60)
 endfunction()
 
 # Server-driven tests (SERVICE).

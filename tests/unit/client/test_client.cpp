@@ -11,6 +11,7 @@
 
 #include "hppm/client/client.hpp"
 #include "hppm/dds/entities.hpp"
+#include "must.hpp"
 
 using namespace std::chrono_literals;
 using hppm::client::Client;
@@ -19,16 +20,9 @@ using hppm::common::PlanResult;
 using hppm::common::StatusCode;
 namespace dds = hppm::dds;
 
-namespace {
+using hppm::test::must;
 
-template <typename T>
-T must(hppm::common::Result<T> r) {
-  if (!r) {
-    ADD_FAILURE() << r.status().toString();
-    std::abort();
-  }
-  return std::move(r).value();
-}
+namespace {
 
 /// Answers plan requests with the straight segment start -> goal (message = seq), acks
 /// uploads and publishes them in the registry. Modes: drop replies, or corrupt them.

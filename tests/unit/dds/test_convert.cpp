@@ -114,7 +114,8 @@ TEST(Convert, MapEntryRoundTrip) {
 }
 
 TEST(Convert, MapAckRoundTrip) {
-  MapUploadAckMsg in{someId(), 11, "m1", 0, {StatusCode::InvalidMap, "circles[0].r: must be > 0"}};
+  MapUploadAckMsg in{someId(),  11, "m1", 0, {StatusCode::InvalidMap, "circles[0].r: must be > 0"},
+                     "server-a"};
   WireHolder<hppm_idl_MapUploadAck> w;
   ASSERT_TRUE(toWire(in, w).isOk());
   MapUploadAckMsg out;
@@ -122,6 +123,7 @@ TEST(Convert, MapAckRoundTrip) {
   EXPECT_EQ(out.client_id, in.client_id);
   EXPECT_EQ(out.seq, 11u);
   EXPECT_EQ(out.map_id, "m1");
+  EXPECT_EQ(out.server_id, "server-a");
   EXPECT_EQ(out.status.code(), StatusCode::InvalidMap);
   EXPECT_EQ(out.status.message(), "circles[0].r: must be > 0");
 }

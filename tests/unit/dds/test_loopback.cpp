@@ -5,37 +5,22 @@
 #include <chrono>
 #include <thread>
 
+#include "eventually.hpp"
 #include "hppm/dds/convert.hpp"
 #include "hppm/dds/entities.hpp"
+#include "must.hpp"
 
 using namespace hppm::dds;
 using namespace std::chrono_literals;
 using hppm::common::StatusCode;
 
+using hppm::test::eventually;
+using hppm::test::must;
+
 namespace {
 
 // Each test its own DDS domain (ctest runs them in parallel): kDomainBase + test index.
 constexpr std::uint32_t kDomainBase = 41;
-
-template <typename T>
-T must(hppm::common::Result<T> r) {
-  if (!r) {
-    ADD_FAILURE() << r.status().toString();
-    std::abort();
-  }
-  return std::move(r).value();
-}
-
-// Waits until `pred()` holds, at most `limit` (a failure bound, not a timing assertion).
-template <typename Pred>
-bool eventually(Pred pred, std::chrono::milliseconds limit = 5000ms) {
-  const auto end = std::chrono::steady_clock::now() + limit;
-  while (std::chrono::steady_clock::now() < end) {
-    if (pred()) return true;
-    std::this_thread::sleep_for(2ms);
-  }
-  return pred();
-}
 
 // Takes from `reader` until `count` messages arrived (or the failure bound passes).
 template <typename M>

@@ -1,11 +1,8 @@
 # tests/unit/ros2: ROS 2 names and golden wire tests of hppm::ros2. DDS on the loopback profile
 # (ENVIRONMENT, as tests/unit/dds). Domain ids 200-209 are this directory's.
-add_executable(test_ros2_wire test_ros2_wire.cpp test_ros2_names.cpp)
-target_link_libraries(test_ros2_wire PRIVATE hppm::ros2 hppm::ros2_idl GTest::gtest
-                                             GTest::gtest_main hppm_warnings)
-gtest_discover_tests(test_ros2_wire
-  PROPERTIES LABELS unit ENVIRONMENT "CYCLONEDDS_URI=file://${HPPM_LOOPBACK_PROFILE}"
-  DISCOVERY_TIMEOUT 60)
+hppm_add_test(NAME test_ros2_wire LABEL unit DDS
+  SOURCES test_ros2_wire.cpp test_ros2_names.cpp
+  LIBS hppm::ros2 hppm::ros2_idl)
 
 # The DDS-free parts of the ROS 2 face in hppmd (server/src/ros2).
 hppm_add_test(NAME test_ros2_face_logic LABEL unit

@@ -15,34 +15,20 @@
 #include <thread>
 
 #include "cdr_builder.hpp"
+#include "eventually.hpp"
 #include "hppm/ros2/endpoints.hpp"
+#include "must.hpp"
 
 using namespace hppm::ros2;
 using hppm::test::CdrBuilder;
 using namespace std::chrono_literals;
 
+using hppm::test::eventually;
+using hppm::test::must;
+
 namespace {
 
 constexpr std::uint32_t kDomain = 200;
-
-template <typename T>
-T must(hppm::common::Result<T> r) {
-  if (!r) {
-    ADD_FAILURE() << r.status().toString();
-    std::abort();
-  }
-  return std::move(r).value();
-}
-
-template <typename Pred>
-bool eventually(Pred pred, std::chrono::milliseconds limit = 5000ms) {
-  const auto end = std::chrono::steady_clock::now() + limit;
-  while (std::chrono::steady_clock::now() < end) {
-    if (pred()) return true;
-    std::this_thread::sleep_for(2ms);
-  }
-  return pred();
-}
 
 std::string hex(const std::vector<std::uint8_t>& b) {
   std::string s;
