@@ -58,6 +58,10 @@ const ConfigSpace& PreparedMap::space() const noexcept {
   return data_->space;
 }
 
+std::size_t PreparedMap::lazyHeapBound() const {
+  return data_->roadmaps->lazyBytesBound();
+}
+
 bool PreparedMap::isFree(Vec2 p) const noexcept {
   return data_->space.bounds.contains(p) && data_->grid.pointFree(p);
 }

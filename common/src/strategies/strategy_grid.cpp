@@ -141,7 +141,7 @@ bool RoadmapCache::knownApart(int cells_per_side, std::size_t s, std::size_t t) 
   // Only from s's side: the recorded sets are what searches reached FROM a node, and an
   // edge's two directions are decided separately (they agree up to rounding), so t in a
   // component that s is not in proves nothing about s -> t.
-  const std::uint32_t ls = slot.reach[s];
+  const std::uint16_t ls = slot.reach[s];
   return ls != 0 && slot.reach[t] != ls;
 }
 
@@ -154,14 +154,15 @@ void RoadmapCache::recordReach(int cells_per_side, const std::vector<std::uint32
   if (g->cells() > kReachMemoMaxCells) return;
   Slot& slot = slots_[static_cast<std::size_t>(k)];
   std::unique_lock lock(slot.reach_mutex);
-  if (slot.reach.empty()) slot.reach.assign(g->cells(), 0u);
+  if (slot.reach_count >= kReachMemoMaxSets) return;  // labels exhausted: nothing new kept
+  if (slot.reach.empty()) slot.reach.assign(g->cells(), std::uint16_t{0});
   // Components stay disjoint, so a label names exactly one: a set meeting a recorded one
   // (the same component found by a concurrent search, or, should rounding make an edge
   // free in one direction only, an overlapping reach set) is not recorded.
   for (const std::uint32_t c : cells) {
     if (slot.reach[c] != 0) return;
   }
-  const std::uint32_t id = ++slot.reach_count;
+  const auto id = static_cast<std::uint16_t>(++slot.reach_count);
   for (const std::uint32_t c : cells) slot.reach[c] = id;
 }
 
@@ -170,7 +171,7 @@ std::size_t RoadmapCache::heapBytes() const {
   for (Slot& slot : slots_) {
     {
       std::shared_lock lock(slot.reach_mutex);
-      bytes += slot.reach.capacity() * sizeof(std::uint32_t);
+      bytes += slot.reach.capacity() * sizeof(std::uint16_t);
     }
     // Read without the once_flag: called after warm() on the building thread, or for
     // statistics where a slot filled concurrently is simply not counted yet.
@@ -179,6 +180,34 @@ std::size_t RoadmapCache::heapBytes() const {
     if (slot.edges) bytes += sizeof(LatticeEdges) + slot.edges->heapBytes();
   }
   return bytes;
+}
+
+namespace {
+
+/// Heap of a FreeSpaceGrid of at most `cells` cells built by make_shared: two bitsets (whole
+/// 64-bit words) plus the object and its control block (generously: 64 bytes).
+std::size_t gridBytesBound(std::size_t cells) {
+  return 2 * ((cells + 63) / 64) * sizeof(std::uint64_t) + sizeof(FreeSpaceGrid) + 64;
+}
+
+}  // namespace
+
+std::size_t RoadmapCache::lazyBytesBound() const {
+  std::size_t bound = 0;
+  for (std::size_t k = 0; k < slots_.size(); ++k) {
+    const std::size_t side = std::size_t{1} << k;
+    if (side > 2 * static_cast<std::size_t>(tuning::kMaxRoadmapCells)) break;
+    const std::size_t cells = side * side;  // a grid has at most side cells along each axis
+    Slot& slot = slots_[k];
+    // Read without the once_flag, like heapBytes(): called after warm() on the building
+    // thread; a grid built concurrently only makes the bound looser.
+    if (!slot.grid) bound += gridBytesBound(cells);
+    if (cells <= kReachMemoMaxCells) {
+      std::shared_lock lock(slot.reach_mutex);
+      bound += (cells - std::min(cells, slot.reach.capacity())) * sizeof(std::uint16_t);
+    }
+  }
+  return bound;
 }
 
 int RoadmapCache::baseResolution() const {

@@ -153,9 +153,18 @@ class RoadmapCache {
   bool knownApart(int cells_per_side, std::size_t s, std::size_t t) const;
   /// Records `cells`, every node an exhausted search closed, at `cells_per_side` (recorded
   /// sets stay disjoint; one meeting a recorded set is dropped); grids above
-  /// kReachMemoMaxCells cells keep none.
+  /// kReachMemoMaxCells cells keep none, and a resolution stops recording after
+  /// kReachMemoMaxSets sets (16-bit labels: the memo of a resolution is two bytes per cell).
   void recordReach(int cells_per_side, const std::vector<std::uint32_t>& cells) const;
   static constexpr std::size_t kReachMemoMaxCells = std::size_t{1} << 20;
+  static constexpr std::uint32_t kReachMemoMaxSets = 65535;
+  /// Upper bound (bytes) on the heap this cache can still allocate: the grids of every
+  /// power-of-two resolution up to 2 kMaxRoadmapCells not built yet (two bits per cell plus
+  /// their headers) and a full reach memo (two bytes per cell) at every resolution up to
+  /// kReachMemoMaxCells cells, minus what it already holds. Queries never make the cache grow
+  /// beyond heapBytes() + lazyBytesBound() as measured after warm(): a fixed cap that a map
+  /// registry can count when the map is uploaded (issue 9).
+  std::size_t lazyBytesBound() const;
   /// The base roadmap resolution (cells per side): a power of two from kMinRoadmapCells up to
   /// kMaxRoadmapCells resolving the median grown radius (or, on sparse maps, the mean
   /// spacing) with about kCellsPerMedianRadius cells.
@@ -169,7 +178,7 @@ class RoadmapCache {
     std::shared_ptr<const OverComponents> components;
     std::unique_ptr<const LatticeEdges> edges;  // set by warm() only, before any query
     std::shared_mutex reach_mutex;              // guards reach / reach_count
-    std::vector<std::uint32_t> reach;           // lattice component id per cell, 0 unknown
+    std::vector<std::uint16_t> reach;           // lattice component id per cell, 0 unknown
     std::uint32_t reach_count = 0;
   };
   const ConfigSpace& space_;

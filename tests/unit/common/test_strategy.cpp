@@ -236,7 +236,7 @@ TEST(FreeSpaceGrid, ComponentLabelsProveWhatTheFloodFillProves) {
     const double cx = 0.3 + 0.4 * u(rng), cy = 0.3 + 0.4 * u(rng);
     for (int k = 0; k < 30; ++k) {
       const double t = 2.0 * std::numbers::pi * k / 30;
-      space.circles.push_back({cx + 0.15 * std::cos(t), cy + 0.15 * std::sin(t), 0.025});
+      space.circles.push_back({cx + 0.15 * std::cos(t), cy + 0.15 * std::sin(t), 0.0232});
     }
     CircleIndex index(space, 0.0);
     for (int n : {16, 64, 256}) {
@@ -422,6 +422,44 @@ TEST(FreeSpaceGrid, ReachMemoAnswersWhatTheSearchAnswers) {
   }
   EXPECT_GT(apart, 20);
   EXPECT_GT(found, 25);
+}
+
+// The caches a map's queries fill after build stay within the bound the map reports when it
+// is built (what a registry counts at upload): every refinement grid up to 2 kMaxRoadmapCells
+// built and a reach memo recorded at every memo resolution, as refining queries would.
+TEST(PreparedMap, QueriesNeverGrowTheCachesBeyondTheUploadTimeBound) {
+  Map m;
+  m.name = "pocket";
+  m.bounds = {{0.0, 0.0}, {1.0, 1.0}};
+  for (int k = 0; k < 20; ++k) {  // a closed ring: its inside is a pocket
+    const double t = 2.0 * std::numbers::pi * k / 20.0;
+    m.circles.push_back({0.5 + 0.15 * std::cos(t), 0.5 + 0.15 * std::sin(t), 0.0245});
+  }
+  auto pm = PreparedMap::build(m);
+  ASSERT_TRUE(pm.isOk()) << pm.status().toString();
+  const PreparedMap& map = *pm.value();
+  const detail::PreparedMapData& data = detail::PreparedMapAccess::data(map);
+  const detail::RoadmapCache& cache = *data.roadmaps;
+  const CircleIndex index = data.strategyIndex();
+  const std::size_t held = cache.heapBytes();
+  const std::size_t bound = map.lazyHeapBound();
+  EXPECT_GT(bound, 0u);
+  EXPECT_LT(bound, std::size_t{8} << 20);
+  const Vec2 in{0.5, 0.52}, out{0.05, 0.05};
+  for (int level = 2; level <= 2 * tuning::kMaxRoadmapCells; level *= 2) {
+    const auto g = cache.grid(level);
+    if (g->cells() <= detail::RoadmapCache::kReachMemoMaxCells) {
+      StatusCode sc = StatusCode::Ok;
+      EXPECT_FALSE(detail::roadmapPath(*g, index, in, out, StopCondition{}, sc, nullptr,
+                                       tuning::kLatticeHeuristicWeight,
+                                       detail::ReachMemo{&cache, level}));
+    }
+    EXPECT_LE(cache.heapBytes(), held + bound) << level << " cells per side";
+    // What is left of the bound shrinks by what was allocated.
+    EXPECT_LE(cache.heapBytes() + map.lazyHeapBound(), held + bound) << level;
+  }
+  // The memo did record (at 1024 cells per side it alone takes 2 MB).
+  EXPECT_GT(cache.heapBytes(), held + (std::size_t{2} << 20));
 }
 
 // Small maps plan serially whatever executor is given (their tasks are too short to hand

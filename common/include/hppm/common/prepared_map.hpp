@@ -6,6 +6,7 @@
 /// shared_ptr<const PreparedMap>: it is immutable (the caches fill thread-safely) and safe to
 /// use from concurrent plan() calls.
 
+#include <cstddef>
 #include <memory>
 
 #include "hppm/common/geometry.hpp"
@@ -32,6 +33,12 @@ class PreparedMap {
   const ConfigSpace& space() const noexcept;  ///< grown circles, shrunk bounds
   /// Free-point test with the circle index (same answer as isFree(space(), p)).
   bool isFree(Vec2 p) const noexcept;
+  /// Upper bound (bytes) on the heap the map's planning caches may still allocate after
+  /// build(), whatever queries follow (the robust strategy's finer grids and its reach memo,
+  /// RoadmapCache::lazyBytesBound): a fixed cap a registry can count at upload time, next to
+  /// what build() itself allocated. A few MB (about 4.2 MB on any map: grids up to 4096 cells
+  /// per side, memo up to 1024).
+  std::size_t lazyHeapBound() const;
 
  private:
   friend struct detail::PreparedMapAccess;
