@@ -185,8 +185,10 @@ Status Writer<M>::write(const M& msg) {
   WireHolder<typename T::Wire> wire;
   if (Status s = toWire(msg, wire); !s) return s;
   if (Status s = raw::write(entities_.endpoint(), &wire.sample); !s) return s;
-  // One instance per request/reply: drop it from the instance tables now. Data already
-  // written stays in the writer history until acknowledged.
+  // Request/reply topics (one instance per client): unregister now, which drops the
+  // instance's history index, so a KEEP_LAST writer never prunes an unacknowledged sample
+  // (the next write starts a new index). Data already written stays in the writer history
+  // until acknowledged (qos.hpp).
   if (topicQos(T::kKind).unregister_after_write) {
     return raw::unregisterInstance(entities_.endpoint(), &wire.sample);
   }

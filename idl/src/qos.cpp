@@ -37,6 +37,7 @@ TopicQos topicQos(TopicKind kind) noexcept {
       break;
     case TopicKind::MapAck:
       q.depth = 8;
+      q.reader_keep_all = true;
       q.liveliness_lease_ms = 1000;
       q.unregister_after_write = true;
       break;
@@ -46,6 +47,7 @@ TopicQos topicQos(TopicKind kind) noexcept {
       break;
     case TopicKind::PlanReply:
       q.depth = 8;
+      q.reader_keep_all = true;
       q.liveliness_lease_ms = 1000;
       q.unregister_after_write = true;
       break;
@@ -77,6 +79,7 @@ void fillCommon(const TopicQos& q, dds_qos_t* qos) {
 
 void fillReaderQos(TopicKind kind, dds_qos_t* qos) {
   TopicQos q = topicQos(kind);
+  if (q.reader_keep_all) q.keep_all = true;
   if (!q.keep_all && q.reader_depth > q.depth) q.depth = q.reader_depth;
   fillCommon(q, qos);
 }
