@@ -35,6 +35,17 @@ hppm_add_system_test(NAME test_system_hardening
 target_compile_definitions(test_system_hardening PRIVATE HPPM_CLI_PATH="$<TARGET_FILE:hppm_cli>")
 add_dependencies(test_system_hardening hppm_cli)
 
+# Soak regression (issue 11): the heap a server keeps per short-lived client (domain 86).
+# The clients are processes of dds_churn_client (hppm::dds only, no hppmd needed).
+add_executable(dds_churn_client dds_churn_client.cpp)
+target_link_libraries(dds_churn_client PRIVATE hppm::dds hppm::common hppm_warnings)
+hppm_add_system_test(NAME test_instance_growth
+  SOURCES test_instance_growth.cpp
+  LIBS hppm::dds hppm::common)
+target_compile_definitions(test_instance_growth PRIVATE
+  HPPM_CHURN_CLIENT_PATH="$<TARGET_FILE:dds_churn_client>")
+add_dependencies(test_instance_growth dds_churn_client)
+
 # The ROS 2 face: hppmd --ros2 against a stand-in ROS 2 node in plain Cyclone C
 # (ros2_node.hpp). Domain ids 210-219.
 hppm_add_system_test(NAME test_ros2_system

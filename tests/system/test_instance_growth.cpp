@@ -1,0 +1,122 @@
+// Issue 11 (soak): the heap a server keeps per short-lived client stays bounded. DDS domain 86
+// (harden's range 80-99).
+//
+// This process plays the server at the hppm::dds layer (the request reader and reply writer
+// hppmd uses, with the topics' real keys and QoS); each client is a separate process
+// (dds_churn_client: new participant, COUNT requests, a reply to each, exit), as every `hppm`
+// CLI call is. Cyclone DDS 0.10.2 never frees a writer's instance-map entry of an instance it
+// has written (cyclonedds issue 1487): with one instance per message (key client_id+seq, as
+// until 2026-12-20) this process's heap grew by ~350 B per reply, ~40 KB per client of 100
+// requests; with one instance per client (key client_id) what stays is Cyclone's own
+// per-participant bookkeeping, a few KB per client (measured 2.1 KB; 35 KB with the old keys).
+// The bound sits between the two. Every third client leaves right after sending (a batch
+// cancelled by SIGINT): the server still answers it, and what it keeps for the client that
+// is gone must be bounded too.
+#include <gtest/gtest.h>
+#include <malloc.h>
+#include <spawn.h>
+#include <sys/wait.h>
+
+#include <chrono>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "hppm/dds/entities.hpp"
+
+extern char** environ;
+
+using namespace hppm::dds;
+using namespace std::chrono_literals;
+
+namespace {
+
+constexpr std::uint32_t kDomain = 86;
+
+std::size_t heapInUse() {
+  const struct mallinfo2 mi = mallinfo2();
+  return mi.uordblks + mi.hblkhd;
+}
+
+pid_t spawnClient(std::uint64_t count, bool cancel) {
+  const std::string domain = std::to_string(kDomain);
+  const std::string n = std::to_string(count);
+  std::vector<char*> argv{const_cast<char*>(HPPM_CHURN_CLIENT_PATH),
+                          const_cast<char*>(domain.c_str()), const_cast<char*>(n.c_str())};
+  if (cancel) argv.push_back(const_cast<char*>("cancel"));
+  argv.push_back(nullptr);
+  pid_t pid = -1;
+  if (posix_spawn(&pid, HPPM_CHURN_CLIENT_PATH, nullptr, nullptr, argv.data(), environ) != 0) {
+    return -1;
+  }
+  return pid;
+}
+
+}  // namespace
+
+TEST(InstanceGrowth, ServerHeapPerShortLivedClientIsBounded) {
+  constexpr int kWarmUp = 10;   // clients before the first measurement (pools, caches)
+  constexpr int kClients = 50;  // clients in total
+  constexpr std::uint64_t kRequests = 100;
+  constexpr std::size_t kMaxBytesPerClient = 12 * 1024;
+
+  auto participant = Participant::create(kDomain);
+  ASSERT_TRUE(participant) << participant.status().toString();
+  auto requests = Reader<PlanRequestMsg>::create(participant.value());
+  ASSERT_TRUE(requests) << requests.status().toString();
+  auto replies = Writer<PlanReplyMsg>::create(participant.value());
+  ASSERT_TRUE(replies) << replies.status().toString();
+  auto ws = WaitSet::create(participant.value());
+  ASSERT_TRUE(ws);
+  ASSERT_TRUE(ws.value().attach(requests.value(), 1));
+
+  std::uint64_t answered = 0;
+  std::uint64_t expected = 0;  // at least: the replies the waiting clients got
+  std::size_t heap_after_warm_up = 0;
+  for (int c = 0; c < kClients; ++c) {
+    const bool cancel = c % 3 == 2;
+    if (!cancel) expected += kRequests;
+    const pid_t pid = spawnClient(kRequests, cancel);
+    ASSERT_GT(pid, 0) << "posix_spawn " << HPPM_CHURN_CLIENT_PATH;
+    int status = -1;
+    bool exited = false;
+    // Failure bound only: the client gives up by itself after 30 s.
+    const auto give_up = std::chrono::steady_clock::now() + 60s;
+    while (std::chrono::steady_clock::now() < give_up) {
+      ws.value().wait(10ms);
+      for (auto& in : requests.value().take(64)) {
+        if (!in.valid_data) continue;
+        PlanReplyMsg r;
+        r.client_id = in.msg.client_id;
+        r.seq = in.msg.seq;
+        r.map_id = in.msg.map_id;
+        r.result.status = hppm::common::StatusCode::NoPath;
+        r.result.message = "no path (test_instance_growth)";
+        ASSERT_TRUE(replies.value().write(r));
+        ++answered;
+      }
+      if (!exited && waitpid(pid, &status, WNOHANG) == pid) exited = true;
+      // The client's participant is gone from discovery: its endpoints are unmatched.
+      if (exited && requests.value().matchedWriters() == 0 &&
+          replies.value().matchedReaders() == 0) {
+        break;
+      }
+    }
+    ASSERT_TRUE(exited) << "client " << c << " did not exit";
+    ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0)
+        << "client " << c << " did not get every reply exactly once (status " << status << ")";
+    (void)requests.value().take(64);  // the trailing instance-state notifications
+    if (c + 1 == kWarmUp) heap_after_warm_up = heapInUse();
+  }
+  EXPECT_GE(answered, expected);
+  EXPECT_LE(answered, kClients * kRequests);
+  const std::size_t heap_end = heapInUse();
+  const std::size_t grown = heap_end > heap_after_warm_up ? heap_end - heap_after_warm_up : 0;
+  const std::size_t per_client = grown / (kClients - kWarmUp);
+  std::printf(
+      "heap in use after %d clients: %zu B, after %d: %zu B; %zu B per client of %llu "
+      "requests (bound %zu)\n",
+      kWarmUp, heap_after_warm_up, kClients, heap_end, per_client,
+      static_cast<unsigned long long>(kRequests), kMaxBytesPerClient);
+  EXPECT_LT(per_client, kMaxBytesPerClient);
+}
