@@ -140,3 +140,7 @@ void operator delete[](void* p, std::align_val_t, const std::nothrow_t&) noexcep
   release(p);
 }
 #endif  // HPPM_COUNTING_NEW
+
+bool hppm::server::releaseFreeHeap() noexcept {
+  return malloc_trim(0) != 0;
+}

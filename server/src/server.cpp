@@ -24,6 +24,7 @@
 #include "hppm/server/latency_stats.hpp"
 #include "hppm/server/map_registry.hpp"
 #include "hppm/server/map_store.hpp"
+#include "hppm/server/memory_meter.hpp"
 #include "hppm/server/planner_backend.hpp"
 #include "hppm/server/rate_limiter.hpp"
 #include "ros2/ros2_face.hpp"
@@ -48,6 +49,9 @@ constexpr std::intptr_t kTokenStop = 3;
 constexpr std::intptr_t kTokenRegistry = 4;
 // Samples taken per reader and loop turn: keeps one busy topic from starving the other.
 constexpr std::size_t kTakeBatch = 64;
+// How often the main loop gives malloc's free memory back to the system (releaseFreeHeap,
+// memory_meter.hpp): keeps RSS near the heap in use under client churn (tests/soak/README.md).
+constexpr std::chrono::seconds kHeapTrimPeriod{10};
 // Poll period while waiting for in-flight jobs during shutdown.
 constexpr auto kShutdownPoll = std::chrono::milliseconds(10);
 // Error lines: at most 20 per second sustained, bursts of 50.
@@ -727,6 +731,7 @@ common::Status Server::run() {
   std::fflush(stdout);
 
   auto next_status = Clock::now() + period;
+  auto next_trim = Clock::now() + kHeapTrimPeriod;
   bool stopping = false;
   bool cancelled = false;
   Clock::time_point grace_end{};
@@ -755,7 +760,14 @@ common::Status Server::run() {
       s.publishStatus();
       next_status = now + period;
     }
-    auto wake = next_status;
+    if (now >= next_trim) {
+      const auto t0 = Clock::now();
+      const bool released = releaseFreeHeap();
+      s.log->debug("heap trim: {} in {:.2f} ms", released ? "memory returned" : "nothing to return",
+                   std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+      next_trim = now + kHeapTrimPeriod;
+    }
+    auto wake = std::min(next_status, next_trim);
     if (stopping) wake = std::min(wake, now + kShutdownPoll);
     s.waitset.wait(std::max(Clock::duration::zero(), wake - Clock::now()));
     s.stop_guard.reset();

@@ -22,6 +22,13 @@ namespace hppm::server {
 /// Net bytes allocated by this thread through operator new since it started.
 std::int64_t threadNetAllocatedBytes() noexcept;
 
+/// Gives the free memory inside malloc's heaps back to the system (glibc malloc_trim(0): every
+/// arena, whole free pages in the middle of a heap too). hppmd calls it periodically: under
+/// client churn glibc kept ~18 MB free inside its arenas next to ~19 MB in use, and one call
+/// took RSS from 45.6 to 33.3 MiB (tests/soak/README.md). Takes each arena's lock in turn.
+/// @return whether any memory was released.
+bool releaseFreeHeap() noexcept;
+
 class AllocationMeter {
  public:
   AllocationMeter() noexcept : start_(threadNetAllocatedBytes()) {}
