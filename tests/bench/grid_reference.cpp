@@ -108,27 +108,14 @@ std::optional<Polyline> GridReference::plan(Vec2 start, Vec2 goal) const {
       best = g[c] + exit_cost[c];
       best_cell = c;
     }
-    const long long ci = static_cast<long long>(c % w_), cj = static_cast<long long>(c / w_);
-    for (int dj = -1; dj <= 1; ++dj) {
-      for (int di = -1; di <= 1; ++di) {
-        if (di == 0 && dj == 0) continue;
-        const long long ni = ci + di, nj = cj + dj;
-        if (ni < 0 || nj < 0 || ni >= w_ || nj >= h_) continue;
-        if (!traversable(static_cast<std::uint32_t>(ni), static_cast<std::uint32_t>(nj))) continue;
-        if (di != 0 && dj != 0 &&
-            (!traversable(static_cast<std::uint32_t>(ci + di), static_cast<std::uint32_t>(cj)) ||
-             !traversable(static_cast<std::uint32_t>(ci), static_cast<std::uint32_t>(cj + dj)))) {
-          continue;
-        }
-        const std::size_t nc = static_cast<std::size_t>(nj) * w_ + static_cast<std::size_t>(ni);
-        const double ng = g[c] + (di != 0 && dj != 0 ? std::sqrt(2.0) : 1.0) * res_;
-        if (ng < g[nc]) {
-          g[nc] = ng;
-          parent[nc] = static_cast<std::uint32_t>(c);
-          open.push({ng + heuristic(nc), nc});
-        }
+    forMoves(c, [&](std::size_t nc, bool diagonal) {
+      const double ng = g[c] + (diagonal ? std::sqrt(2.0) : 1.0) * res_;
+      if (ng < g[nc]) {
+        g[nc] = ng;
+        parent[nc] = static_cast<std::uint32_t>(c);
+        open.push({ng + heuristic(nc), nc});
       }
-    }
+    });
   }
   if (best_cell == n) return std::nullopt;
   Polyline cells;
@@ -227,39 +214,26 @@ std::optional<Polyline> GridReference::thetaStar(Vec2 start, Vec2 goal) const {
         best_parent = c;
       }
     }
-    const long long ci = static_cast<long long>(c % w_), cj = static_cast<long long>(c / w_);
-    for (int dj = -1; dj <= 1; ++dj) {
-      for (int di = -1; di <= 1; ++di) {
-        if (di == 0 && dj == 0) continue;
-        const long long ni = ci + di, nj = cj + dj;
-        if (ni < 0 || nj < 0 || ni >= w_ || nj >= h_) continue;
-        if (!traversable(static_cast<std::uint32_t>(ni), static_cast<std::uint32_t>(nj))) continue;
-        if (di != 0 && dj != 0 &&
-            (!traversable(static_cast<std::uint32_t>(ci + di), static_cast<std::uint32_t>(cj)) ||
-             !traversable(static_cast<std::uint32_t>(ci), static_cast<std::uint32_t>(cj + dj)))) {
-          continue;
-        }
-        const std::size_t nc = static_cast<std::size_t>(nj) * w_ + static_cast<std::size_t>(ni);
-        if (closed[nc]) continue;
-        const Vec2 np = pos(nc);
-        const std::size_t p = parent[c];
-        double ng = kInf;
-        std::size_t npar = kNone;
-        const double via_parent = g[p] + common::distance(pos(p), np);
-        if (via_parent < g[nc] && checker_.segmentFree(pos(p), np, r_)) {
-          ng = via_parent;
-          npar = p;
-        } else {
-          ng = g[c] + common::distance(pos(c), np);
-          npar = c;
-        }
-        if (ng < g[nc]) {
-          g[nc] = ng;
-          parent[nc] = npar;
-          open.push({ng + h(nc), nc});
-        }
+    forMoves(c, [&](std::size_t nc, bool) {
+      if (closed[nc]) return;
+      const Vec2 np = pos(nc);
+      const std::size_t p = parent[c];
+      double ng = kInf;
+      std::size_t npar = kNone;
+      const double via_parent = g[p] + common::distance(pos(p), np);
+      if (via_parent < g[nc] && checker_.segmentFree(pos(p), np, r_)) {
+        ng = via_parent;
+        npar = p;
+      } else {
+        ng = g[c] + common::distance(pos(c), np);
+        npar = c;
       }
-    }
+      if (ng < g[nc]) {
+        g[nc] = ng;
+        parent[nc] = npar;
+        open.push({ng + h(nc), nc});
+      }
+    });
   }
   if (best_parent == kNone) return std::nullopt;
   Polyline path{goal};

@@ -59,6 +59,26 @@ class GridReference {
 
  private:
   std::vector<std::pair<std::size_t, double>> attach(common::Vec2 p) const;
+  /// Calls fn(neighbour cell, diagonal) for every move of the 8-connected lattice from cell
+  /// `c` to a traversable cell, diagonals only when both side cells are traversable.
+  template <typename Fn>
+  void forMoves(std::size_t c, Fn&& fn) const {
+    const long long ci = static_cast<long long>(c % w_), cj = static_cast<long long>(c / w_);
+    auto free = [&](long long i, long long j) {
+      return i >= 0 && j >= 0 && i < w_ && j < h_ &&
+             traversable(static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(j));
+    };
+    for (int dj = -1; dj <= 1; ++dj) {
+      for (int di = -1; di <= 1; ++di) {
+        if (di == 0 && dj == 0) continue;
+        const long long ni = ci + di, nj = cj + dj;
+        if (!free(ni, nj)) continue;
+        const bool diagonal = di != 0 && dj != 0;
+        if (diagonal && (!free(ci + di, cj) || !free(ci, cj + dj))) continue;
+        fn(static_cast<std::size_t>(nj) * w_ + static_cast<std::size_t>(ni), diagonal);
+      }
+    }
+  }
   common::Vec2 centre(std::uint32_t i, std::uint32_t j) const {
     return {origin_.x + (i + 0.5) * res_, origin_.y + (j + 0.5) * res_};
   }

@@ -263,20 +263,9 @@ class Coverer {
   /// fn(cell index, i, j).
   template <typename Fn>
   void forCells(Vec2 p, double r, Fn&& fn) const {
-    const int j0 = std::max(0, static_cast<int>(std::floor(p.y - r)));
-    const int j1 = std::min(H_ - 1, static_cast<int>(std::floor(p.y + r)));
-    for (int j = j0; j <= j1; ++j) {
-      const double dy = p.y < j ? j - p.y : (p.y > j + 1.0 ? p.y - (j + 1.0) : 0.0);
-      const double hw2 = r * r - dy * dy;
-      if (hw2 < 0.0) continue;
-      const double hw = std::sqrt(hw2);
-      const int i0 = std::max(0, static_cast<int>(std::floor(p.x - hw)));
-      const int i1 = std::min(W_ - 1, static_cast<int>(std::floor(p.x + hw)));
-      for (int i = i0; i <= i1; ++i) {
-        const std::size_t c = static_cast<std::size_t>(j) * W_ + i;
-        if (mask_[c] != kFull) fn(c, i, j);
-      }
-    }
+    forAllCells(p, r, [&](std::size_t c, int i, int j) {
+      if (mask_[c] != kFull) fn(c, i, j);
+    });
   }
 
   /// Visits every grid cell the closed disk (p, r) may touch: fn(cell index, i, j).

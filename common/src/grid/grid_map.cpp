@@ -303,31 +303,24 @@ PlanResult planOnGrid(const GridMap& map, const PlanRequest& request, const Stop
     const double tol = map.coverStats().tolerance;
     const double step = std::max(tol / 4.0, 1e-9);
     const double reach = 3.0 * tol + map.grid().resolution;
-    Vec2 ea = a, eb = b;
-    if (!map.prepared().isFree(a)) {
-      const auto e = escapeFromBand(map, a, reach, step);
+    // An end inside the cover moves to the nearest circle-free point; false when none is in reach.
+    auto escaped = [&](Vec2 p, const char* which, Vec2& out) {
+      out = p;
+      if (map.prepared().isFree(p)) return true;
+      const auto e = escapeFromBand(map, p, reach, step);
       if (!e) {
         res.status = StatusCode::Failed;
-        res.message = "start " + pointText(a) +
+        res.message = std::string(which) + " " + pointText(p) +
                       " is free on the grid but inside the circle cover, and no circle-free "
                       "point within " +
                       numberText(reach) + " can be reached; a smaller tolerance may help";
-        return finish();
+        return false;
       }
-      ea = *e;
-    }
-    if (!map.prepared().isFree(b)) {
-      const auto e = escapeFromBand(map, b, reach, step);
-      if (!e) {
-        res.status = StatusCode::Failed;
-        res.message = "goal " + pointText(b) +
-                      " is free on the grid but inside the circle cover, and no circle-free "
-                      "point within " +
-                      numberText(reach) + " can be reached; a smaller tolerance may help";
-        return finish();
-      }
-      eb = *e;
-    }
+      out = *e;
+      return true;
+    };
+    Vec2 ea, eb;
+    if (!escaped(a, "start", ea) || !escaped(b, "goal", eb)) return finish();
     PlanResult sub = plan(map.prepared(), {ea, eb, request.options}, stop, executor);
     res.steps = sub.steps;
     res.strategy = sub.strategy;
