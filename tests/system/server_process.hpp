@@ -26,6 +26,7 @@
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
+#include <fstream>
 #include <optional>
 #include <string>
 #include <thread>
@@ -48,6 +49,14 @@ struct ServerOptions {
   std::string dds_uri = {};
   std::vector<std::string> env = {};  ///< extra "NAME=value" entries of the child's environment
 };
+
+/// Writes `text` to `<HPPM_SYSTEST_LOG_DIR>/<name>` (kept next to the logs for post-mortems;
+/// each test names its own files). @return the path.
+inline std::string writeLogDirFile(const std::string& name, const std::string& text) {
+  const std::string path = std::string(HPPM_SYSTEST_LOG_DIR) + "/" + name;
+  std::ofstream(path, std::ios::binary) << text;
+  return path;
+}
 
 /// Every DDS participant of a test binary that includes this header stays on loopback, also
 /// when the binary is run by hand without ctest's environment: CYCLONEDDS_URI is forced to the

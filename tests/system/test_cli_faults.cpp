@@ -77,10 +77,7 @@ std::string batchFile(std::size_t n, const std::string& tag) {
     json += buf;
   }
   json += "]}";
-  const std::string path = std::string(HPPM_SYSTEST_LOG_DIR) + "/batch-" + tag + "-" +
-                           std::to_string(::getpid()) + ".queries.json";
-  std::ofstream(path) << json;
-  return path;
+  return writeLogDirFile("batch-" + tag + ".queries.json", json);
 }
 
 // map-v1 JSON lines: "ok", or "failed" with the message starting with the precise code's

@@ -833,13 +833,12 @@ TEST(MultiServer, RacingUploadsConvergeAndKeepEveryAcknowledgedUpload) {
 // predates the upload.
 TEST(MultiServer, MapUploadedJustBeforeIsFoundByANewClient) {
   const std::uint32_t domain = 74;
-  const std::filesystem::path cfg = std::filesystem::path(HPPM_SYSTEST_LOG_DIR) /
-                                    ("fresh-upload-" + std::to_string(::getpid()) + ".json");
-  std::ofstream(cfg) << R"({"status_period_ms": 2000})";
+  const std::string cfg =
+      hppm::test::writeLogDirFile("fresh-upload.json", R"({"status_period_ms": 2000})");
   std::vector<std::unique_ptr<hppm::test::ServerProcess>> servers;
   for (int i = 1; i <= 2; ++i) {
     auto o = serverOptions(domain, "f" + std::to_string(i));
-    o.config = cfg.string();
+    o.config = cfg;
     servers.push_back(std::make_unique<hppm::test::ServerProcess>(o));
     ASSERT_TRUE(servers.back()->start()) << servers.back()->error();
   }

@@ -47,9 +47,7 @@ TEST(Hardening, HostileMapIdsAreRefusedAndLoggedEscaped) {
 // the others, which is refused as map_memory_full with the budget named; a map over the whole
 // budget is request_too_large; the server keeps serving the maps it holds.
 TEST(Hardening, UploadsOverTheMapMemoryBudgetAreRefusedPrecisely) {
-  const std::string config =
-      std::string(HPPM_SYSTEST_LOG_DIR) + "/budget-" + std::to_string(::getpid()) + ".json";
-  std::ofstream(config) << R"({"max_map_memory_mib": 8})";
+  const std::string config = writeLogDirFile("budget.json", R"({"max_map_memory_mib": 8})");
   ServerProcess server({.domain = 85, .config = config, .maps = ""});
   ASSERT_TRUE(server.start()) << server.error();
   client::ClientOptions options;

@@ -60,12 +60,10 @@ ros2node::Grid rosGrid(const common::OccupancyGrid& g) {
 }
 
 std::string writeConfig(std::uint32_t domain, const std::string& ros2_section) {
-  const std::string path =
-      std::string(HPPM_SYSTEST_LOG_DIR) + "/ros2-" + std::to_string(domain) + ".json";
-  std::ofstream(path) << R"({"status_period_ms": 50, "workers": 2, "ros2": {"enabled": true, )"
-                      << R"("robot_radius_m": 0.1)" << (ros2_section.empty() ? "" : ", ")
-                      << ros2_section << "}}";
-  return path;
+  return writeLogDirFile("ros2-" + std::to_string(domain) + ".json",
+                         std::string(R"({"status_period_ms": 50, "workers": 2, "ros2": )") +
+                             R"({"enabled": true, "robot_radius_m": 0.1)" +
+                             (ros2_section.empty() ? "" : ", ") + ros2_section + "}}");
 }
 
 ServerOptions serverOptions(std::uint32_t domain, const std::string& ros2_section = "") {

@@ -16,12 +16,6 @@ namespace {
 using common::StatusCode;
 using namespace std::chrono_literals;
 
-std::string writeConfig(const std::string& name, const std::string& json) {
-  const std::string path = std::string(HPPM_SYSTEST_LOG_DIR) + "/" + name;
-  std::ofstream(path) << json;
-  return path;
-}
-
 struct BadConfigCase {
   const char* file;
   const char* json;
@@ -40,7 +34,7 @@ TEST(ServerLifecycle, BadConfigExitsNonZeroNamingTheJsonPath) {
   };
   std::uint32_t domain = 120;
   for (const auto& c : cases) {
-    ServerProcess server({.domain = domain, .config = writeConfig(c.file, c.json), .maps = ""});
+    ServerProcess server({.domain = domain, .config = writeLogDirFile(c.file, c.json), .maps = ""});
     EXPECT_FALSE(server.start()) << c.file;
     EXPECT_EQ(server.wait(10s), 2) << c.file << "\n" << server.log();
     EXPECT_NE(server.log().find(c.expected), std::string::npos)
@@ -89,7 +83,7 @@ TEST(ServerLifecycle, DefaultConfigFileStartsAndPublishesStatus) {
 TEST(ServerLifecycle, ShutdownRepliesToEveryAcceptedRequest) {
   // One worker, grace 300 ms: the running job outlives the grace and is cancelled; the
   // queued ones are cancelled before they plan; every one of them gets its reply.
-  const auto config = writeConfig("shutdown.json", R"({"shutdown_grace_ms": 300})");
+  const auto config = writeLogDirFile("shutdown.json", R"({"shutdown_grace_ms": 300})");
   ServerProcess server({.domain = 122,
                         .args = {"--fault-injection", "--workers", "1"},
                         .config = config,

@@ -90,8 +90,8 @@ std::optional<dds::MapEntryMsg> awaitEntry(std::uint32_t domain, const std::stri
 }
 
 TEST(ServerMaps, UploadReplaceAndPlanOnEachHeldVersion) {
-  const std::string config = std::string(HPPM_SYSTEST_LOG_DIR) + "/maps-limits.json";
-  std::ofstream(config) << R"({"limits": {"max_circles": 250}, "map_versions_kept": 2})";
+  const std::string config = writeLogDirFile(
+      "maps-limits.json", R"({"limits": {"max_circles": 250}, "map_versions_kept": 2})");
   ServerProcess server({.domain = 130, .config = config});
   ASSERT_TRUE(server.start()) << server.error();
   // A late joiner sees the preloaded maps on the TRANSIENT_LOCAL registry topic (the sample

@@ -34,9 +34,10 @@ bool knownCode(StatusCode c) {
 }
 
 TEST(ServerRobustness, RandomRequestsEachGetExactlyOneReply) {
-  const std::string config = std::string(HPPM_SYSTEST_LOG_DIR) + "/robustness.json";
-  std::ofstream(config) << R"({"planner": {"deadline_ms": 200}, "limits": {"max_deadline_ms": 400,
-                               "max_string_length": 64}, "queue_capacity": 4096})";
+  const std::string config =
+      writeLogDirFile("robustness.json", R"({"planner": {"deadline_ms": 200}, "limits": {
+                               "max_deadline_ms": 400, "max_string_length": 64},
+                               "queue_capacity": 4096})");
   ServerProcess server({.domain = 135, .args = {"--fault-injection"}, .config = config});
   ASSERT_TRUE(server.start()) << server.error();
   RawClient client(135);

@@ -17,13 +17,6 @@ namespace {
 using common::StatusCode;
 using namespace std::chrono_literals;
 
-/// Writes a config file next to the test logs and returns its path.
-std::string writeConfig(const std::string& name, const std::string& json) {
-  const std::string path = std::string(HPPM_SYSTEST_LOG_DIR) + "/" + name;
-  std::ofstream(path) << json;
-  return path;
-}
-
 StatusCode statusOf(const dds::PlanReplyMsg& r) {
   return r.result.status;
 }
@@ -77,7 +70,7 @@ TEST(ServerStatusCodes, InvalidRequestsGetTheirPreciseStatus) {
 }
 
 TEST(ServerStatusCodes, OversizedRequestIsRequestTooLarge) {
-  const auto config = writeConfig("oversized.json", R"({"limits": {"max_string_length": 16}})");
+  const auto config = writeLogDirFile("oversized.json", R"({"limits": {"max_string_length": 16}})");
   ServerProcess server({.domain = 102, .config = config});
   ASSERT_TRUE(server.start()) << server.error();
   RawClient client(102);
