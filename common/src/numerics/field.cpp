@@ -241,29 +241,25 @@ void ObstacleField::build(std::shared_ptr<const detail::CircleGrid> circle_grid)
     max_y = std::max(max_y, c.y + c.r);
   }
   wall_terms_.clear();
-  wcx_.clear();
-  wcy_.clear();
-  wia_.clear();
-  wib_.clear();
-  whp_.clear();
   wall_eta_ = walls_.empty() ? 0 : std::max(1, walls_.front().eta);
+  wall_stride_ = (walls_.size() + 3) / 4 * 4;
+  wall_soa_.assign(5 * wall_stride_, 0.0);
   for (const SuperellipseWall& w : walls_) {
     wall_terms_.push_back(
         {w.centre.x, w.centre.y, 1.0 / w.alpha, 1.0 / w.beta, 0.5 * w.p, std::max(1, w.eta)});
     const WallTerm& t = wall_terms_.back();
     if (t.eta != wall_eta_) wall_eta_ = 0;
-    wcx_.push_back(t.cx);
-    wcy_.push_back(t.cy);
-    wia_.push_back(t.inv_alpha);
-    wib_.push_back(t.inv_beta);
-    whp_.push_back(t.half_p);
+    const std::size_t k = wall_terms_.size() - 1;
+    wall_soa_[k] = t.cx;
+    wall_soa_[wall_stride_ + k] = t.cy;
+    wall_soa_[2 * wall_stride_ + k] = t.inv_alpha;
+    wall_soa_[3 * wall_stride_ + k] = t.inv_beta;
+    wall_soa_[4 * wall_stride_ + k] = t.half_p;
     min_x = std::min(min_x, w.centre.x - w.alpha);
     max_x = std::max(max_x, w.centre.x + w.alpha);
     min_y = std::min(min_y, w.centre.y - w.beta);
     max_y = std::max(max_y, w.centre.y + w.beta);
   }
-  const std::size_t wall_padded = (walls_.size() + 3) / 4 * 4;
-  for (std::vector<double>* v : {&wcx_, &wcy_, &wia_, &wib_, &whp_}) v->resize(wall_padded, 0.0);
   if (min_x > max_x) {
     extent_ = Bounds{};
   } else {
@@ -285,10 +281,12 @@ FieldSample ObstacleField::evaluate(double x, double y) const noexcept {
   out.min_c = s.min_c;
 #if defined(HPPM_FIELD_WALL_SIMD)
   constexpr std::size_t kMaxSimdWalls = 16;
-  if (wall_eta_ > 0 && wcx_.size() <= kMaxSimdWalls) {
+  if (wall_eta_ > 0 && wall_stride_ <= kMaxSimdWalls) {
     double r[kMaxSimdWalls], t[kMaxSimdWalls], gx[kMaxSimdWalls], gy[kMaxSimdWalls];
-    wallTerms(wcx_.data(), wcy_.data(), wia_.data(), wib_.data(), whp_.data(), wcx_.size(),
-              wall_eta_, x, y, r, t, gx, gy);
+    const double* soa = wall_soa_.data();
+    const std::size_t st = wall_stride_;
+    wallTerms(soa, soa + st, soa + 2 * st, soa + 3 * st, soa + 4 * st, st, wall_eta_, x, y, r, t,
+              gx, gy);
     for (std::size_t k = 0; k < wall_terms_.size(); ++k) {
       out.w += t[k];
       out.wx -= gx[k];

@@ -106,6 +106,27 @@ std::vector<std::uint32_t> clusterCircles(std::span<const Circle> circles) {
   std::vector<std::uint32_t> parent(n);
   std::iota(parent.begin(), parent.end(), 0u);
   if (n == 0) return parent;
+  // Each component's root is its lowest index (a union keeps the lower root), so the labels
+  // depend only on which pairs touch, not on the order they are found in: a leg's few circles
+  // are simply paired all with all (no hash grid to allocate); larger sets use the grid.
+  constexpr std::size_t kAllPairsMax = 64;
+  if (n <= kAllPairsMax) {
+    for (std::size_t k = 0; k < n; ++k) {
+      const Circle& a = circles[k];
+      for (std::size_t m = k + 1; m < n; ++m) {
+        const Circle& b = circles[m];
+        const double reach_ab = (a.r + b.r) * (1.0 + tuning::kClusterGapFraction);
+        const double dx = a.x - b.x, dy = a.y - b.y;
+        if (dx * dx + dy * dy < reach_ab * reach_ab) {
+          const std::uint32_t ra = findRoot(parent, static_cast<std::uint32_t>(k));
+          const std::uint32_t rb = findRoot(parent, static_cast<std::uint32_t>(m));
+          if (ra != rb) parent[std::max(ra, rb)] = std::min(ra, rb);
+        }
+      }
+    }
+    for (std::size_t k = 0; k < n; ++k) parent[k] = findRoot(parent, static_cast<std::uint32_t>(k));
+    return parent;
+  }
   double max_r = 0.0;
   for (const Circle& c : circles) max_r = std::max(max_r, c.r);
   const double reach = 2.0 * max_r * (1.0 + tuning::kClusterGapFraction);

@@ -262,6 +262,29 @@ TEST(Repulsion, SignsFollowTheSideOfTheLine) {
             detail::signedSide({0, 1}, {1, 0}, {0.1, 0.1}) < 0.0);
 }
 
+// Small sets are clustered all pairs with all, larger ones through a hash grid: the same
+// labels (each component's lowest index). 64 circles (all pairs) vs the same 64 plus one far
+// away (hash grid), on clustered random sets.
+TEST(Repulsion, ClustersAreTheSameWhicheverWayThePairsAreFound) {
+  std::mt19937_64 rng(31);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  int merged = 0;
+  for (int trial = 0; trial < 50; ++trial) {
+    std::vector<Circle> c;
+    for (int k = 0; k < 64; ++k) c.push_back({0.3 * u(rng), 0.3 * u(rng), 0.005 + 0.02 * u(rng)});
+    const std::vector<std::uint32_t> small = detail::clusterCircles(c);
+    c.push_back({5.0, 5.0, 0.01});
+    const std::vector<std::uint32_t> large = detail::clusterCircles(c);
+    ASSERT_EQ(large.size(), 65u);
+    EXPECT_EQ(large.back(), 64u);
+    for (std::size_t k = 0; k < 64; ++k) {
+      ASSERT_EQ(small[k], large[k]) << "trial " << trial << " circle " << k;
+      if (small[k] != k) ++merged;
+    }
+  }
+  EXPECT_GT(merged, 500);  // the sets do cluster
+}
+
 TEST(Repulsion, OverlappingCirclesShareOneSign) {
   const Vec2 a{0.0, 0.5}, b{1.0, 0.5};
   // A chain of overlapping circles straddling the line, mostly above it.

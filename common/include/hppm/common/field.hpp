@@ -107,7 +107,8 @@ class ObstacleField {
   // The same walls in SoA, padded to a multiple of 4 (inert entries: centre at the origin,
   // reciprocals 0, so R = -1 and p = 0; never summed), when every wall has the same eta
   // (wall_eta_ > 0); evaluated four at a time, summed in wall order (the same doubles).
-  std::vector<double> wcx_, wcy_, wia_, wib_, whp_;
+  std::vector<double> wall_soa_;  // five rows of wall_stride_: cx, cy, 1/alpha, 1/beta, p/2
+  std::size_t wall_stride_ = 0;
   int wall_eta_ = 0;
   Bounds extent_;
   std::shared_ptr<const detail::CircleGrid> grid_;
