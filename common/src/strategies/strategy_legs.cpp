@@ -54,9 +54,17 @@ std::vector<LegOutcome> runLegs(const PreparedMapData& map, const CircleIndex& i
                                 const std::vector<LegTask>& tasks, const PlannerOptions& options,
                                 const StopCondition& stop, TaskExecutor& executor) {
   std::vector<LegOutcome> out(tasks.size());
+  // Longest legs first (their region, and so their local map and curve, is the largest): the
+  // threads claim jobs in order, and a long leg claimed last would keep one thread busy while
+  // the others wait. Each job writes only its own slot, so the order changes no outcome.
+  std::vector<std::size_t> order(tasks.size());
+  for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t i, std::size_t j) {
+    return distance(tasks[i].a, tasks[i].b) > distance(tasks[j].a, tasks[j].b);
+  });
   std::vector<std::function<void()>> jobs;
   jobs.reserve(tasks.size());
-  for (std::size_t k = 0; k < tasks.size(); ++k) {
+  for (const std::size_t k : order) {
     jobs.emplace_back([&, k]() noexcept {
       try {
         out[k] = runOne(map, index, tasks[k], options, stop);
