@@ -178,7 +178,11 @@ inline constexpr double kLatticeHeuristicWeight = 1.03;
 /// paper-200 60.1 M -> 48.5 M instructions, enclosed 55.9 M -> 50.6 M; len/opt median /
 /// p95 paper-200 1.0041 / 1.0235 -> 1.0052 / 1.0336, enclosed 1.0040 / 1.0226 -> 1.0037 /
 /// 1.0309, narrow 1.0082 -> 1.0091 median (1.3: the same quality for fewer savings).
-inline constexpr double kFineLatticeHeuristicWeight = 2.0;
+/// 8 (issue 9, session 2; nearly best-first): narrow 49.3 M -> 32.3 M instructions, len/opt
+/// median / p95 1.0091 / 1.0138 -> 1.0138 / 1.0146; paper-200 39.9 M -> 39.1 M, unchanged
+/// quality; enclosed median 1.0037 -> 1.0049, p95 unchanged (3 and 4: narrow 40.5 M / 35.7 M
+/// at the same median).
+inline constexpr double kFineLatticeHeuristicWeight = 8.0;
 
 /// The robust strategy hands its tasks (roadmap resolutions, legs) to the executor only on
 /// maps with at least this many circles; smaller maps run serially on the calling thread
