@@ -184,15 +184,17 @@ Status Writer<M>::write(const M& msg) {
   using T = Traits<M>;
   WireHolder<typename T::Wire> wire;
   if (Status s = toWire(msg, wire); !s) return s;
-  if (Status s = raw::write(entities_.endpoint(), &wire.sample); !s) return s;
-  // Request/reply topics (one instance per client): unregister now, which drops the
-  // instance's history index, so a KEEP_LAST writer never prunes an unacknowledged sample
-  // (the next write starts a new index). Data already written stays in the writer history
-  // until acknowledged (qos.hpp).
-  if (topicQos(T::kKind).unregister_after_write) {
-    return raw::unregisterInstance(entities_.endpoint(), &wire.sample);
+  if (!topicQos(T::kKind).unregister_after_write) {
+    return raw::write(entities_.endpoint(), &wire.sample);
   }
-  return {};
+  // Request/reply topics (one instance per client): unregister right after the write, which
+  // drops the instance's history index, so the KEEP_LAST writer never prunes an
+  // unacknowledged sample (the next write starts a new index). Under the writer's mutex, so
+  // that no other thread's write lands in between (qos.hpp). Data already written stays in
+  // the writer history until acknowledged.
+  std::lock_guard<std::mutex> lock(*write_mutex_);
+  if (Status s = raw::write(entities_.endpoint(), &wire.sample); !s) return s;
+  return raw::unregisterInstance(entities_.endpoint(), &wire.sample);
 }
 
 template <typename M>

@@ -1,5 +1,5 @@
-// Issue 11 (soak): the heap a server keeps per short-lived client stays bounded. DDS domain 86
-// (harden's range 80-99).
+// Issue 11 (soak): the heap a server keeps per short-lived client stays bounded. DDS domains 86
+// and 87 (harden's range 80-99).
 //
 // This process plays the server at the hppm::dds layer (the request reader and reply writer
 // hppmd uses, with the topics' real keys and QoS); each client is a separate process
@@ -17,9 +17,13 @@
 #include <spawn.h>
 #include <sys/wait.h>
 
+#include <atomic>
 #include <chrono>
+#include <csignal>
 #include <cstdint>
+#include <map>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "hppm/dds/entities.hpp"
@@ -38,8 +42,8 @@ std::size_t heapInUse() {
   return mi.uordblks + mi.hblkhd;
 }
 
-pid_t spawnClient(std::uint64_t count, bool cancel) {
-  const std::string domain = std::to_string(kDomain);
+pid_t spawnClient(std::uint64_t count, bool cancel, std::uint32_t domain_id = kDomain) {
+  const std::string domain = std::to_string(domain_id);
   const std::string n = std::to_string(count);
   std::vector<char*> argv{const_cast<char*>(HPPM_CHURN_CLIENT_PATH),
                           const_cast<char*>(domain.c_str()), const_cast<char*>(n.c_str())};
@@ -80,20 +84,29 @@ TEST(InstanceGrowth, ServerHeapPerShortLivedClientIsBounded) {
     ASSERT_GT(pid, 0) << "posix_spawn " << HPPM_CHURN_CLIENT_PATH;
     int status = -1;
     bool exited = false;
+    std::vector<PlanRequestMsg> pending;
     // Failure bound only: the client gives up by itself after 30 s.
     const auto give_up = std::chrono::steady_clock::now() + 60s;
     while (std::chrono::steady_clock::now() < give_up) {
       ws.value().wait(10ms);
       for (auto& in : requests.value().take(64)) {
-        if (!in.valid_data) continue;
-        PlanReplyMsg r;
-        r.client_id = in.msg.client_id;
-        r.seq = in.msg.seq;
-        r.map_id = in.msg.map_id;
-        r.result.status = hppm::common::StatusCode::NoPath;
-        r.result.message = "no path (test_instance_growth)";
-        ASSERT_TRUE(replies.value().write(r));
-        ++answered;
+        if (in.valid_data) pending.push_back(std::move(in.msg));
+      }
+      // Answer once our reply writer has matched the client's reply reader: discovery may
+      // announce the client's request writer first, and a reply written before the match
+      // would not reach it (volatile topic).
+      if (!pending.empty() && replies.value().matchedReaders() > 0) {
+        for (const auto& rq : pending) {
+          PlanReplyMsg r;
+          r.client_id = rq.client_id;
+          r.seq = rq.seq;
+          r.map_id = rq.map_id;
+          r.result.status = hppm::common::StatusCode::NoPath;
+          r.result.message = "no path (test_instance_growth)";
+          ASSERT_TRUE(replies.value().write(r));
+          ++answered;
+        }
+        pending.clear();
       }
       if (!exited && waitpid(pid, &status, WNOHANG) == pid) exited = true;
       // The client's participant is gone from discovery: its endpoints are unmatched.
@@ -119,4 +132,99 @@ TEST(InstanceGrowth, ServerHeapPerShortLivedClientIsBounded) {
       kWarmUp, heap_after_warm_up, kClients, heap_end, per_client,
       static_cast<unsigned long long>(kRequests), kMaxBytesPerClient);
   EXPECT_LT(per_client, kMaxBytesPerClient);
+}
+
+// The per-client instance keeps the old guarantees: a client that stops acknowledging (SIGSTOP)
+// gets every reply once it runs again, and replies to another client meanwhile never block.
+// Replies are written by 8 threads at once (as hppmd's workers do). A KEEP_ALL reply writer
+// blocked every client behind the stopped one; a KEEP_LAST writer that does not unregister
+// after each write pruned unacknowledged replies (measured: 1220 of 3000 arrived).
+TEST(InstanceGrowth, StoppedClientGetsEveryReplyAndBlocksNoOther) {
+  constexpr std::uint64_t kRequests = 3000;
+  constexpr int kThreads = 8;
+  auto participant = Participant::create(kDomain + 1);
+  ASSERT_TRUE(participant) << participant.status().toString();
+  auto requests = Reader<PlanRequestMsg>::create(participant.value());
+  ASSERT_TRUE(requests);
+  auto replies = Writer<PlanReplyMsg>::create(participant.value());
+  ASSERT_TRUE(replies);
+  auto ws = WaitSet::create(participant.value());
+  ASSERT_TRUE(ws);
+  ASSERT_TRUE(ws.value().attach(requests.value(), 1));
+
+  std::map<ClientId, std::vector<std::uint64_t>> received;
+  // Takes requests until `client_count` clients sent all of theirs (failure bound 30 s).
+  auto collect = [&](std::size_t client_count) {
+    const auto give_up = std::chrono::steady_clock::now() + 30s;
+    auto complete = [&] {
+      std::size_t n = 0;
+      for (const auto& [id, seqs] : received) n += seqs.size() == kRequests ? 1 : 0;
+      return n;
+    };
+    while (complete() < client_count && std::chrono::steady_clock::now() < give_up) {
+      ws.value().wait(10ms);
+      for (auto& in : requests.value().take(256)) {
+        if (in.valid_data) received[in.msg.client_id].push_back(in.msg.seq);
+      }
+    }
+    return complete() == client_count;
+  };
+  const pid_t stopped = spawnClient(kRequests, false, kDomain + 1);
+  ASSERT_GT(stopped, 0);
+  ASSERT_TRUE(collect(1)) << "the first client's requests did not all arrive";
+  ASSERT_EQ(kill(stopped, SIGSTOP), 0);
+  const pid_t running = spawnClient(kRequests, false, kDomain + 1);
+  ASSERT_GT(running, 0);
+  ASSERT_TRUE(collect(2)) << "the second client's requests did not all arrive";
+
+  // Every reply, the two clients interleaved, from kThreads threads at once. A path of 200
+  // points makes the stopped client's unacknowledged replies (~5 MB) far exceed Cyclone's
+  // writer-history high-water mark.
+  std::vector<PlanReplyMsg> todo;
+  for (std::uint64_t i = 0; i < kRequests; ++i) {
+    for (const auto& [id, seqs] : received) {
+      PlanReplyMsg r;
+      r.client_id = id;
+      r.seq = seqs[i];
+      r.map_id = "churn";
+      r.result.status = hppm::common::StatusCode::Ok;
+      for (int k = 0; k < 200; ++k) r.result.path.push_back({k * 0.01, 0.5});
+      r.result.length = 1.99;
+      todo.push_back(std::move(r));
+    }
+  }
+  // Our reply writer matched both clients' readers (see the test above).
+  const auto match_by = std::chrono::steady_clock::now() + 30s;
+  while (replies.value().matchedReaders() < 2 && std::chrono::steady_clock::now() < match_by) {
+    std::this_thread::sleep_for(5ms);
+  }
+  ASSERT_EQ(replies.value().matchedReaders(), 2u);
+  std::atomic<int> failed_writes{0};
+  std::vector<std::thread> writers;
+  for (int t = 0; t < kThreads; ++t) {
+    writers.emplace_back([&, t] {
+      for (std::size_t i = t; i < todo.size(); i += kThreads) {
+        if (!replies.value().write(todo[i])) failed_writes.fetch_add(1);
+      }
+    });
+  }
+  for (auto& w : writers) w.join();
+  EXPECT_EQ(failed_writes.load(), 0) << "writes failed (blocked past max_blocking_time?)";
+
+  auto waitExit = [](pid_t pid) {
+    int status = -1;
+    const auto give_up = std::chrono::steady_clock::now() + 40s;
+    while (std::chrono::steady_clock::now() < give_up) {
+      if (waitpid(pid, &status, WNOHANG) == pid)
+        return WIFEXITED(status) ? WEXITSTATUS(status) : 99;
+      std::this_thread::sleep_for(10ms);
+    }
+    kill(pid, SIGKILL);
+    waitpid(pid, &status, 0);
+    return -1;
+  };
+  // The running client completes while the other is still stopped.
+  EXPECT_EQ(waitExit(running), 0) << "the running client did not get its replies";
+  EXPECT_EQ(kill(stopped, SIGCONT), 0);
+  EXPECT_EQ(waitExit(stopped), 0) << "the stopped client lost replies";
 }

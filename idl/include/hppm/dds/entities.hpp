@@ -33,6 +33,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <utility>
 #include <vector>
@@ -158,6 +159,10 @@ class Writer {
  private:
   Writer() = default;
   EndpointEntities entities_;
+  /// Request/reply topics: a write and its unregister are one step per writer, so the
+  /// instance's KEEP_LAST history never holds more than one sample and cannot prune an
+  /// unacknowledged one, however many threads write to one client (qos.hpp).
+  std::unique_ptr<std::mutex> write_mutex_ = std::make_unique<std::mutex>();
 };
 
 /// A condition the application triggers (to wake a WaitSet, e.g. on shutdown).
