@@ -100,7 +100,9 @@ std::optional<Polyline> GridReference::plan(Vec2 start, Vec2 goal) const {
   double best = kInf;
   std::size_t best_cell = n;
   while (!open.empty()) {
-    const auto [f, c] = open.top();
+    // Not a structured binding: clang 14 cannot capture one in the lambda below.
+    const double f = open.top().first;
+    const std::size_t c = open.top().second;
     open.pop();
     if (f >= best) break;
     if (f > g[c] + heuristic(c) + 1e-12) continue;  // stale
@@ -195,7 +197,9 @@ std::optional<Polyline> GridReference::thetaStar(Vec2 start, Vec2 goal) const {
   double best = kInf;
   std::size_t best_parent = kNone;  // the vertex the goal is reached from
   while (!open.empty()) {
-    const auto [f, c] = open.top();
+    // Not a structured binding: clang 14 cannot capture one in the lambda below.
+    const double f = open.top().first;
+    const std::size_t c = open.top().second;
     open.pop();
     if (f >= best) break;
     if (closed[c]) continue;
