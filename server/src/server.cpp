@@ -12,7 +12,9 @@
 #include <optional>
 #include <set>
 #include <string>
+#include <thread>
 
+#include "client_writer.hpp"
 #include "hppm/common/map.hpp"
 #include "hppm/common/map_id.hpp"
 #include "hppm/common/planner.hpp"
@@ -54,6 +56,11 @@ constexpr std::size_t kTakeBatch = 64;
 constexpr std::chrono::seconds kHeapTrimPeriod{10};
 // Poll period while waiting for in-flight jobs during shutdown.
 constexpr auto kShutdownPoll = std::chrono::milliseconds(10);
+// Replies and acks to a client whose reader the server's writer has not matched yet
+// (client_writer.hpp): held at most this long, at most this many, flushed this often.
+constexpr auto kReplyHold = std::chrono::milliseconds(3000);
+constexpr std::size_t kMaxHeldReplies = 1024;
+constexpr auto kHeldPoll = std::chrono::milliseconds(2);
 // Error lines: at most 20 per second sustained, bursts of 50.
 constexpr double kErrorLogRate = 20.0;
 constexpr double kErrorLogBurst = 50.0;
@@ -104,8 +111,13 @@ struct Server::Impl {
   dds::Writer<dds::MapUploadAckMsg> acks;
   dds::Writer<dds::MapEntryMsg> entries;
   dds::Writer<dds::ServerStatusMsg> status;
-  dds::GuardCondition stop_guard;
+  dds::GuardCondition stop_guard;  // also wakes the main loop to flush held replies
   dds::WaitSet waitset;
+  // Every reply and ack goes through these (after discovery has matched its client).
+  ClientAddressedWriter<dds::PlanReplyMsg> reply_out{replies, kReplyHold, kMaxHeldReplies,
+                                                     [this] { stop_guard.trigger(); }};
+  ClientAddressedWriter<dds::MapUploadAckMsg> ack_out{acks, kReplyHold, kMaxHeldReplies,
+                                                      [this] { stop_guard.trigger(); }};
 
   MapRegistry registry;
   std::optional<MapStore> store;  // config.map_store; written before every upload's ack
@@ -171,8 +183,26 @@ struct Server::Impl {
     reply.map_version = map_version;
     reply.total_time_ms = total_ms;
     reply.result = std::move(result);
-    if (const auto st = replies.write(reply); !st) {
+    if (const auto st = reply_out.write(std::move(reply)); !st) {
       errors.error("req " + id.toString() + ": reply write failed: " + st.toString());
+    }
+  }
+
+  bool holdingReplies() const { return reply_out.holding() || ack_out.holding(); }
+
+  /// Writes the held replies and acks whose clients are matched now or whose hold expired.
+  void flushHeldReplies() {
+    const std::size_t late = reply_out.flush([this](const dds::PlanReplyMsg& r, const Status& st) {
+      errors.error("req " + RequestId{r.client_id, r.seq}.toString() +
+                   ": reply write failed: " + st.toString());
+    }) + ack_out.flush([this](const dds::MapUploadAckMsg& a, const Status& st) {
+      errors.error("upload " + RequestId{a.client_id, a.seq}.toString() +
+                   ": ack write failed: " + st.toString());
+    });
+    if (late > 0) {
+      errors.warn(std::to_string(late) +
+                  " replies written without a matched reader of their client after " +
+                  std::to_string(kReplyHold.count()) + " ms (the client left?)");
     }
   }
 
@@ -313,7 +343,7 @@ struct Server::Impl {
                     ack.status.toString());
         }
       }
-      if (auto st = acks.write(ack); !st) {
+      if (auto st = ack_out.write(std::move(ack)); !st) {
         errors.error("upload " + id.toString() + ": ack write failed: " + st.toString());
       }
     }
@@ -769,9 +799,11 @@ common::Status Server::run() {
     }
     auto wake = std::min(next_status, next_trim);
     if (stopping) wake = std::min(wake, now + kShutdownPoll);
+    if (s.holdingReplies()) wake = std::min(wake, now + kHeldPoll);
     s.waitset.wait(std::max(Clock::duration::zero(), wake - Clock::now()));
     s.stop_guard.reset();
     try {
+      s.flushHeldReplies();
       s.takeRequests();
       s.takeUploads();
       s.takePeerEntries();
@@ -781,8 +813,13 @@ common::Status Server::run() {
     }
   }
   // Answer what arrived meanwhile (shutting_down), then the final status. Every accepted
-  // job has completed: the ROS 2 face delivers its last replies and stops.
+  // job has completed: the ROS 2 face delivers its last replies and stops. Held replies
+  // are written once their clients match, within kReplyHold.
   s.takeRequests();
+  while (s.holdingReplies()) {
+    s.flushHeldReplies();
+    std::this_thread::sleep_for(kHeldPoll);
+  }
   if (s.ros2) s.ros2->stop();
   s.publishStatus();
   s.log->info("shutdown complete: served {}, failed {}, rejected {}, dropped {}", s.served.load(),

@@ -19,10 +19,15 @@ class RawClient {
  public:
   using Clock = std::chrono::steady_clock;
 
-  /// Creates the entities on `domain`; waits until the request writer and the reply reader
-  /// are matched with a server (or `timeout`). Check ok() / error().
+  /// When the reply reader is created: with the other entities, or by openReplyReader()
+  /// later (a client whose reader the server has not discovered yet when it answers).
+  enum class ReplyReader { Now, Later };
+
+  /// Creates the entities on `domain`; waits until the request writer (and the reply reader,
+  /// unless Later) are matched with a server (or `timeout`). Check ok() / error().
   explicit RawClient(std::uint32_t domain,
-                     std::chrono::milliseconds timeout = std::chrono::milliseconds(30000)) {
+                     std::chrono::milliseconds timeout = std::chrono::milliseconds(30000),
+                     ReplyReader reply_reader = ReplyReader::Now) {
     auto p = dds::Participant::create(domain);
     if (!p) {
       error_ = p.status().toString();
@@ -36,16 +41,9 @@ class RawClient {
     }
     requests_ = std::make_unique<dds::Writer<dds::PlanRequestMsg>>(std::move(w).value());
     id_ = requests_->guid();
-    dds::ReaderOptions ro;
-    ro.only_client = id_;
-    auto r = dds::Reader<dds::PlanReplyMsg>::create(*participant_, ro);
-    if (!r) {
-      error_ = r.status().toString();
-      return;
-    }
-    replies_ = std::make_unique<dds::Reader<dds::PlanReplyMsg>>(std::move(r).value());
+    if (reply_reader == ReplyReader::Now && !openReplyReader()) return;
     const auto until = Clock::now() + timeout;
-    while (requests_->matchedReaders() == 0 || replies_->matchedWriters() == 0) {
+    while (requests_->matchedReaders() == 0 || (replies_ && replies_->matchedWriters() == 0)) {
       if (Clock::now() >= until) {
         error_ = "no server matched within the timeout";
         return;
@@ -53,6 +51,20 @@ class RawClient {
       std::this_thread::sleep_for(std::chrono::milliseconds(5));
     }
     ok_ = true;
+  }
+
+  /// Creates the reply reader (content-filtered to this client). @return false (error())
+  /// when that failed.
+  bool openReplyReader() {
+    dds::ReaderOptions ro;
+    ro.only_client = id_;
+    auto r = dds::Reader<dds::PlanReplyMsg>::create(*participant_, ro);
+    if (!r) {
+      error_ = r.status().toString();
+      return false;
+    }
+    replies_ = std::make_unique<dds::Reader<dds::PlanReplyMsg>>(std::move(r).value());
+    return true;
   }
 
   bool ok() const { return ok_; }
@@ -91,6 +103,7 @@ class RawClient {
 
   /// Takes what has arrived without waiting.
   void poll() {
+    if (!replies_) return;
     for (auto& in : replies_->take(256)) {
       if (!in.status) {
         ++malformed_;

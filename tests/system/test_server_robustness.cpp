@@ -1,6 +1,7 @@
 // Server-driven system test: seeded random requests, valid and invalid mixed, against one
 // hppmd. Every request gets exactly one reply with a known status; the server survives and
 // exits 0. Size from HPPM_PROPERTY_CASES (default 120). Domain id 135.
+// ReplyWaitsForTheClientsReaderToBeDiscovered: domain 136.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -117,6 +118,26 @@ TEST(ServerRobustness, RandomRequestsEachGetExactlyOneReply) {
   }
   EXPECT_EQ(client.duplicates(), 0u);
   EXPECT_TRUE(server.running()) << server.log();
+  EXPECT_EQ(server.stop(), 0) << server.log();
+}
+
+// A client's reply reader is discovered after its request arrived (discovery announces a
+// participant's endpoints one by one): the reply, VOLATILE, must not be written before the
+// server's writer has matched that reader, or it is lost (client_writer.hpp). The reader is
+// created 0.5 s after the request, long after the server answered (planning paper-200-s1
+// takes milliseconds), and well within the server's 3 s hold.
+TEST(ServerRobustness, ReplyWaitsForTheClientsReaderToBeDiscovered) {
+  ServerProcess server({.domain = 136});
+  ASSERT_TRUE(server.start()) << server.error();
+  RawClient client(136, 30s, RawClient::ReplyReader::Later);
+  ASSERT_TRUE(client.ok()) << client.error();
+  const std::uint64_t seq = client.send("paper-200-s1", {0.0, 0.0}, {1.0, 1.0});
+  ASSERT_NE(seq, 0u);
+  std::this_thread::sleep_for(500ms);
+  ASSERT_TRUE(client.openReplyReader()) << client.error();
+  const auto& got = client.collect(1, 20s);
+  ASSERT_EQ(got.count(seq), 1u) << server.log();
+  EXPECT_EQ(got.at(seq).result.status, StatusCode::Ok) << got.at(seq).result.message;
   EXPECT_EQ(server.stop(), 0) << server.log();
 }
 
