@@ -49,13 +49,16 @@ common::Status MapRegistry::admissible(const common::Map& map, const std::string
 
 common::Result<MapRegistry::Held> MapRegistry::prepare(common::Map map) const {
   if (Status s = admissible(map, "the map has"); !s) return s;
-  // The version's bytes: the circles and name it arrived with (moved into the PreparedMap)
-  // plus everything preparing it allocated and kept.
+  // The version's bytes: the circles and name it arrived with (moved into the PreparedMap),
+  // everything preparing it allocated and kept, and the cap on what its planning caches can
+  // still grow to (PreparedMap::lazyHeapBound: the robust strategy's finer roadmap grids
+  // and reach memo, filled by the first queries that need them).
   const std::size_t given = map.circles.capacity() * sizeof(common::Circle) + map.name.capacity();
   const AllocationMeter meter;
   auto prepared = common::PreparedMap::build(std::move(map));
   if (!prepared) return prepared.status();
-  return Held{prepared.value(), nullptr, given + meter.retained()};
+  return Held{prepared.value(), nullptr,
+              given + meter.retained() + prepared.value()->lazyHeapBound()};
 }
 
 common::Result<MapVersion> MapRegistry::add(common::Map map, std::uint32_t version) {
@@ -76,6 +79,7 @@ common::Result<MapVersion> MapRegistry::addGrid(std::shared_ptr<const common::Gr
     bytes = grid->grid().cells.size() + map.circles.size() * 4 * sizeof(common::Circle) +
             map.circles.size() * 64;
   }
+  bytes += grid->prepared().lazyHeapBound();  // as prepare() counts it
   std::string id = map.name;
   auto prepared = grid->preparedPtr();
   return store(std::move(id), Held{std::move(prepared), std::move(grid), bytes}, version);

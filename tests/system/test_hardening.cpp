@@ -42,12 +42,13 @@ TEST(Hardening, HostileMapIdsAreRefusedAndLoggedEscaped) {
   EXPECT_NE(log.find("\\x1b[2J"), std::string::npos) << log;
 }
 
-// Domain 85: the map memory budget through the real service. 8 MiB for all maps: copies of
-// paper-2000-s1 (2000 circles, well under it each) are stored until one does not fit beside
+// Domain 85: the map memory budget through the real service. 24 MiB for all maps: copies of
+// paper-2000-s1 (2000 circles: 0.4 MiB prepared plus the roadmap cache's cap of ~8 MiB,
+// PreparedMap::lazyHeapBound) are stored until one does not fit beside
 // the others, which is refused as map_memory_full with the budget named; a map over the whole
 // budget is request_too_large; the server keeps serving the maps it holds.
 TEST(Hardening, UploadsOverTheMapMemoryBudgetAreRefusedPrecisely) {
-  const std::string config = writeLogDirFile("budget.json", R"({"max_map_memory_mib": 8})");
+  const std::string config = writeLogDirFile("budget.json", R"({"max_map_memory_mib": 24})");
   ServerProcess server({.domain = 85, .config = config, .maps = ""});
   ASSERT_TRUE(server.start()) << server.error();
   client::ClientOptions options;
@@ -73,11 +74,11 @@ TEST(Hardening, UploadsOverTheMapMemoryBudgetAreRefusedPrecisely) {
   EXPECT_GE(stored, 1);
   EXPECT_EQ(refused.code(), StatusCode::MapMemoryFull) << refused.toString();
   EXPECT_NE(refused.message().find("max_map_memory_mib"), std::string::npos) << refused.message();
-  // 60000 circles (~13 MiB prepared; 2000 take ~0.4 MiB): over the whole budget on its own.
+  // 100000 circles (~22 MiB prepared plus the cache's cap): over the whole budget on its own.
   common::Map big;
   big.name = "budget-big";
-  big.bounds = {{0.0, 0.0}, {250.0, 250.0}};
-  for (int i = 0; i < 60000; ++i) big.circles.push_back({0.5 + i % 245, 0.5 + i / 245, 0.2});
+  big.bounds = {{0.0, 0.0}, {320.0, 320.0}};
+  for (int i = 0; i < 100000; ++i) big.circles.push_back({0.5 + i % 316, 0.5 + i / 316, 0.2});
   auto too_large = c.uploadMap(big, std::chrono::seconds(60));
   ASSERT_FALSE(too_large);
   EXPECT_EQ(too_large.status().code(), StatusCode::RequestTooLarge)

@@ -222,10 +222,14 @@ TEST(MapRegistryBudget, CountsTheBytesOfEveryHeldVersion) {
   EXPECT_GE(a.value().bytes, 2000u * 3 * sizeof(common::Circle));
   EXPECT_EQ(reg.heldBytes(), a.value().bytes);
   EXPECT_EQ(reg.find("a").value().bytes, a.value().bytes);
+  // The cap on the lazily filled roadmap cache is counted from the start.
+  const std::size_t a_lazy = a.value().map->lazyHeapBound();
+  EXPECT_GT(a_lazy, 0u);
+  EXPECT_GE(a.value().bytes, 2000u * 3 * sizeof(common::Circle) + a_lazy);
   // A bigger map costs more.
   auto b = reg.add(spreadMap("b", 8000));
   ASSERT_TRUE(b);
-  EXPECT_GT(b.value().bytes, 2 * a.value().bytes);
+  EXPECT_GT(b.value().bytes - b.value().map->lazyHeapBound(), 2 * (a.value().bytes - a_lazy));
   EXPECT_EQ(reg.heldBytes(), a.value().bytes + b.value().bytes);
   // Versions beyond versions_kept leave the account when evicted.
   ASSERT_TRUE(reg.add(spreadMap("a", 2000)));
@@ -261,8 +265,9 @@ TEST(MapRegistryBudget, RefusesAnUploadOverTheBudgetPrecisely) {
   auto a2 = reg.add(spreadMap("a", 3000));
   ASSERT_TRUE(a2) << a2.status().toString();
   EXPECT_EQ(a2.value().version, 2u);
-  // A map over the whole budget on its own is too large, whatever is held.
-  auto huge = reg.add(spreadMap("huge", 20000));
+  // A map over the whole budget on its own is too large, whatever is held (the budget is
+  // 2.5 maps of 3000 circles, each ~4 MB of it the roadmap cache's cap).
+  auto huge = reg.add(spreadMap("huge", 100000));
   ASSERT_FALSE(huge);
   EXPECT_EQ(huge.status().code(), StatusCode::RequestTooLarge);
   EXPECT_NE(huge.status().message().find("over the whole budget"), std::string::npos)

@@ -36,7 +36,7 @@ class PreparedMap {
   /// Upper bound (bytes) on the heap the map's planning caches may still allocate after
   /// build(), whatever queries follow (the robust strategy's finer grids and its reach memo,
   /// RoadmapCache::lazyBytesBound): a fixed cap a registry can count at upload time, next to
-  /// what build() itself allocated. A few MB (about 4.2 MB on any map: grids up to 4096 cells
+  /// what build() itself allocated. A few MB (about 8 MiB on any map: grids up to 4096 cells
   /// per side, memo up to 1024).
   std::size_t lazyHeapBound() const;
 

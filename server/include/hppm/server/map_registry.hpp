@@ -30,8 +30,9 @@ struct MapVersion {
   /// checked exactly on this grid before it is returned. Null for circle maps.
   std::shared_ptr<const common::GridMap> grid;
   /// Heap bytes this version holds (the map, its PreparedMap with every index built at
-  /// preparation, the grid of a grid map), measured when it was prepared (AllocationMeter).
-  /// The robust strategy's roadmap cache, filled lazily by the first queries, is not included.
+  /// preparation, the grid of a grid map), measured when it was prepared (AllocationMeter),
+  /// plus the cap on what the robust strategy's roadmap cache, filled lazily by the first
+  /// queries, can still allocate (PreparedMap::lazyHeapBound, ~4.2 MB).
   std::size_t bytes = 0;
 };
 
