@@ -63,6 +63,8 @@ TEST(InstanceGrowth, ServerHeapPerShortLivedClientIsBounded) {
   constexpr int kClients = 50;  // clients in total
   constexpr std::uint64_t kRequests = 100;
   constexpr std::size_t kMaxBytesPerClient = 12 * 1024;
+  // Under ASan the heap is ASan's own and mallinfo2 reads 0: nothing to measure there.
+  if (heapInUse() == 0) GTEST_SKIP() << "mallinfo2 does not see this allocator (sanitizer build)";
 
   auto participant = Participant::create(kDomain);
   ASSERT_TRUE(participant) << participant.status().toString();
