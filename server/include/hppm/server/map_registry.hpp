@@ -32,7 +32,7 @@ struct MapVersion {
   /// Heap bytes this version holds (the map, its PreparedMap with every index built at
   /// preparation, the grid of a grid map), measured when it was prepared (AllocationMeter),
   /// plus the cap on what the robust strategy's roadmap cache, filled lazily by the first
-  /// queries, can still allocate (PreparedMap::lazyHeapBound, ~4.2 MB).
+  /// queries, can still allocate (PreparedMap::lazyHeapBound, ~8 MiB).
   std::size_t bytes = 0;
 };
 
