@@ -405,7 +405,9 @@ struct Outcome {
   double length = 0.0;  ///< median over runs (hppm: the path's length)
   bool deterministic = true;
   std::string producer;
-  common::Polyline path;  ///< hppm: first call's path (compared across thread counts)
+  common::Polyline path;       ///< hppm: first call's path (compared across thread counts)
+  unsigned legs_traced = 0;    ///< hppm: submaps with HPPM steps (curves traced)
+  unsigned legs_straight = 0;  ///< hppm: usable submaps of 0 steps (an exactly free segment)
 };
 
 struct Row {
@@ -495,6 +497,10 @@ void benchHppm(benchmark::State& state, std::size_t fi, unsigned threads) {
         validate(inst, item, first.path, row.planner, o);
         o.length = pathLength(first.path);
         o.producer = std::string(common::strategyName(first.strategy));
+        for (const common::SubmapStats& sm : first.submaps) {
+          if (sm.steps > 0) ++o.legs_traced;
+          if (sm.steps == 0 && sm.status == common::StatusCode::Ok) ++o.legs_straight;
+        }
         o.path = std::move(first.path);
       }
       if (!o.deterministic) g_failed = true;
@@ -912,7 +918,13 @@ std::string report(const std::string& load_start) {
       }
       md << "; paths produced by:";
       for (const auto& [p, c] : producers) md << " " << p << " " << c;
-      md << "\n";
+      unsigned traced = 0, straight = 0;
+      for (const Outcome& o : hppm_rows[0]->out) {
+        traced += o.legs_traced;
+        straight += o.legs_straight;
+      }
+      md << "; submaps: " << traced << " HPPM curves traced, " << straight
+         << " exactly free straight segments (no curve needed)\n";
     }
     for (const Row& r : g_rows) {
       if (r.family != fam.name) continue;

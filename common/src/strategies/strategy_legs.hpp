@@ -33,6 +33,10 @@ struct LegTask {
   /// Shorten a usable curve inside the task (shortenPath, exact checks, same end points), so
   /// that this part of the path's shortening runs in parallel with the other legs.
   bool shorten = false;
+  /// When the segment a-b is exactly free it is the leg (steps 0, no local map, no curve):
+  /// the shortest connection there is, which every curve traced there would be shortened
+  /// toward. HPPM traces the legs obstacles stand in the way of.
+  bool straight_when_free = false;
 };
 
 struct LegOutcome {

@@ -15,10 +15,12 @@
 //    fill again, refine the resolution, up to kMaxRoadmapCells; still undecided -> Failed, saying
 //    so.
 // 3. Auxiliary points are roadmap vertices about one leg length apart (leg length from the
-//    obstacle density). Every leg is traced by HPPM on its local confined map, all legs in
-//    parallel; a failed leg is split at its middle roadmap vertex and retried; as a last
-//    resort its roadmap sub-polyline (exactly free lattice edges) is used, which the submap
-//    statistics and failed_tracks report.
+//    obstacle density). A leg whose straight segment is exactly free is that segment; every
+//    other leg is traced by HPPM on its local confined map, all legs in parallel (issue 9: on
+//    paper-200 140 of 215 legs are straight, a third fewer instructions, same path quality); a
+//    failed leg is split at its middle roadmap vertex and retried; as a last resort its roadmap
+//    sub-polyline (exactly free lattice edges) is used, which the submap statistics and
+//    failed_tracks report.
 // 4. The assembled HPPM path is shortened (shortcut + vertex relaxation, exact checks) and
 //    returned; the roadmap corridor stands in only for failed legs (step 3) or when the
 //    assembly fails the exact check, both reported in failed_tracks (plan() runs the
@@ -288,6 +290,7 @@ Polyline traceLegsAlong(const PreparedMapData& map, const CircleIndex& index, co
     t.roi = legRegion(t.a, t.b, margin, space.bounds);
     t.max_steps = max_steps;
     t.shorten = shorten_legs;
+    t.straight_when_free = true;
     tasks.push_back(t);
   };
   auto settle = [&](const Piece& pc, const PieceRun& run) {

@@ -7,27 +7,38 @@ namespace hppm::common::detail {
 
 Polyline shortcutPath(const Polyline& path, const CircleIndex& index) {
   if (path.size() <= 2) return path;
-  // Visibility along a polyline is not monotone: after the first blocked vertex keep looking a
-  // few vertices further before settling (cheap and catches most longer jumps).
-  constexpr int kLookAhead = 8;
+  const std::size_t n = path.size();
   Polyline out;
-  out.reserve(path.size());
+  out.reserve(n);
   out.push_back(path.front());
   std::size_t i = 0;
-  const std::size_t n = path.size();
   while (i + 1 < n) {
-    std::size_t best = i + 1;
-    int misses = 0;
-    for (std::size_t k = i + 2; k < n; ++k) {
-      if (index.segmentFree(path[i], path[k])) {
-        best = k;
-        misses = 0;
-      } else if (++misses > kLookAhead) {
+    // The farthest vertex path[i] sees, found by galloping: probes i + 2, i + 3, i + 5,
+    // i + 9, ... (the gap doubling) while they are visible, then bisects between the last
+    // visible probe and the first hidden one. O(log jump) exact checks per kept vertex
+    // instead of one per skipped vertex: an HPPM curve of a few hundred points along a
+    // straight corridor cost a quadratic number of checks (issue 9: 16 % of a paper-200
+    // query). Visibility along a polyline is not monotone, so this may keep a vertex an
+    // exhaustive scan would skip; the relaxation passes of shortenPath take it out.
+    std::size_t seen = i + 1, hidden = n;  // path[seen] visible (an edge); hidden: not
+    for (std::size_t gap = 1; seen + 1 < n; gap *= 2) {
+      const std::size_t k = std::min(i + 1 + gap, n - 1);
+      if (!index.segmentFree(path[i], path[k])) {
+        hidden = k;
         break;
       }
+      seen = k;
     }
-    out.push_back(path[best]);
-    i = best;
+    while (hidden < n && hidden - seen > 1) {
+      const std::size_t mid = seen + (hidden - seen) / 2;
+      if (index.segmentFree(path[i], path[mid])) {
+        seen = mid;
+      } else {
+        hidden = mid;
+      }
+    }
+    out.push_back(path[seen]);
+    i = seen;
   }
   return out;
 }

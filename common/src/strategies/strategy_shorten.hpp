@@ -11,7 +11,8 @@
 
 namespace hppm::common::detail {
 
-/// Greedy shortcut: from each kept vertex jump to the farthest later vertex it sees.
+/// Greedy shortcut: from each kept vertex jump to a farthest later vertex it sees (found by
+/// galloping + bisection, so not always the farthest where visibility is not monotone).
 Polyline shortcutPath(const Polyline& path, const CircleIndex& index);
 
 /// Shortcut, then repeated relaxation passes (each interior vertex slides toward the chord of

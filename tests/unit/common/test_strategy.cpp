@@ -760,6 +760,60 @@ TEST(Shortening, KeepsEndpointsValidityAndNeverGrows) {
   EXPECT_LE(polylineLength(s), 1.05 * f.optimum[0]);
 }
 
+// The galloping shortcut (O(log jump) checks per kept vertex): a dense polyline along a free
+// straight line collapses to its end points; around an obstacle the result stays exactly
+// free, keeps the end points, never grows, and keeps only vertices of the input.
+TEST(Shortening, ShortcutGallopsToTheFarthestVisibleVertex) {
+  ConfigSpace space{{{0.0, 0.0}, {1.0, 1.0}}, {{0.5, 0.5, 0.1}}};
+  const CircleIndex index(space, 1e-9);
+  Polyline straight;
+  for (int k = 0; k <= 1000; ++k) straight.push_back({0.05 + 0.0009 * k, 0.1});
+  EXPECT_EQ(detail::shortcutPath(straight, index), (Polyline{straight.front(), straight.back()}));
+  // Half a circle of radius 0.2 around the obstacle, 2001 points, from (0.3, 0.5) to (0.7, 0.5).
+  Polyline arc;
+  for (int k = 0; k <= 2000; ++k) {
+    const double t = std::numbers::pi * (1.0 - k / 2000.0);
+    arc.push_back({0.5 + 0.2 * std::cos(t), 0.5 + 0.2 * std::sin(t)});
+  }
+  const Polyline cut = detail::shortcutPath(arc, index);
+  ASSERT_GE(cut.size(), 3u);  // the chord through the obstacle is blocked
+  EXPECT_EQ(cut.front(), arc.front());
+  EXPECT_EQ(cut.back(), arc.back());
+  EXPECT_TRUE(validatePath(space, cut, arc.front(), arc.back()).isOk());
+  EXPECT_LT(polylineLength(cut), polylineLength(arc));
+  for (const Vec2& v : cut) EXPECT_NE(std::find(arc.begin(), arc.end(), v), arc.end());
+  // Chords of 0.2 x 2 sin(theta / 2) stay outside the r = 0.1 disk while theta < 120 degrees:
+  // the greedy cut needs at most a handful of vertices, not hundreds.
+  EXPECT_LE(cut.size(), 5u);
+}
+
+// A robust leg whose straight segment is exactly free is that segment (steps 0, no curve),
+// the others are HPPM curves: on paper-200 both kinds occur, and the result is the same
+// valid path for any executor.
+TEST(RobustStrategy, LegsWithAFreeSegmentAreThatSegment) {
+  const Family& f = family("paper-200-s1");
+  InlineExecutor serial;
+  std::size_t straight = 0, traced = 0;
+  for (std::size_t q = 0; q < f.queries.queries.size(); ++q) {
+    if (f.optimum[q] < 0.0) continue;
+    const PlanResult r = planWith(f, q, Strategy::Robust, serial);
+    ASSERT_EQ(r.status, StatusCode::Ok) << "query " << q << ": " << r.message;
+    if (r.submaps.size() < 2) continue;  // A-B itself was free
+    for (const SubmapStats& s : r.submaps) {
+      if (s.steps == 0) {
+        ASSERT_EQ(s.status, StatusCode::Ok) << "query " << q;
+        EXPECT_DOUBLE_EQ(s.length, distance(s.start, s.goal)) << "query " << q;
+        EXPECT_TRUE(CircleIndex(f.map->space(), 1e-9).segmentFree(s.start, s.goal));
+        ++straight;
+      } else {
+        ++traced;
+      }
+    }
+  }
+  EXPECT_GT(straight, 0u);
+  EXPECT_GT(traced, 0u);
+}
+
 // ------------------------------------------------------------------------------------
 // Seeded randomized property: on dense random maps every answer is a valid path or a
 // correct no_path (an independent fine lattice search must find nothing), never Failed.
