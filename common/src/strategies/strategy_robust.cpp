@@ -345,6 +345,9 @@ PlanResult planRobust(const PreparedMapData& map, const PlanRequest& request,
   // depend on it.
   InlineExecutor serial;
   TaskExecutor& tasks = map.space.circles.size() >= tuning::kParallelMinCircles ? executor : serial;
+  // A large-map query hands over batches 1-5 ms apart: the pool's idle threads poll for them
+  // until this query returns instead of sleeping in between (a no-op on small maps).
+  const TaskExecutor::KeepWarm warm = tasks.keepWarm();
 
   // 2. Roadmap / separation proof.
   const std::optional<Roadmap> roadmap = RoadmapSearch(map, index, a, b, stop, res).run(tasks);

@@ -16,6 +16,7 @@
 #include <string>
 #include <thread>
 
+#include "eventually.hpp"
 #include "hppm/common/map_io.hpp"
 #include "hppm/common/path_validator.hpp"
 #include "hppm/common/planner.hpp"
@@ -495,6 +496,56 @@ TEST(RobustStrategy, SerialOnSmallMapsParallelOnLargeOnes) {
       }
     }
   }
+}
+
+// A large-map query keeps the executor warm from before its first batch until it returns,
+// one scope per query; a small map opens none (it never uses the executor).
+class WarmRecordingExecutor final : public TaskExecutor {
+ public:
+  void runAll(std::vector<std::function<void()>>& tasks) override {
+    ++batches;
+    if (open == 0) ++batches_outside;
+    for (auto& t : tasks) t();
+  }
+  unsigned concurrency() const override { return 2; }
+  int opened = 0, open = 0, batches = 0, batches_outside = 0;
+
+ private:
+  std::shared_ptr<void> openWarmScope() override {
+    ++opened;
+    ++open;
+    return std::shared_ptr<void>(
+        this, [](void* self) { --static_cast<WarmRecordingExecutor*>(self)->open; });
+  }
+};
+
+TEST(RobustStrategy, LargeMapQueryKeepsTheExecutorWarmUntilItReturns) {
+  for (const std::string name : {"paper-200-s1", "scale-20000-s1"}) {
+    const Family& f = family(name);
+    const bool large = f.map->space().circles.size() >= tuning::kParallelMinCircles;
+    for (std::size_t q = 0; q < 3; ++q) {
+      PlanRequest req;
+      req.start = f.queries.queries[q].start;
+      req.goal = f.queries.queries[q].goal;
+      WarmRecordingExecutor rec;
+      ASSERT_EQ(plan(*f.map, req, StopCondition{}, rec).status, StatusCode::Ok) << name << q;
+      EXPECT_EQ(rec.open, 0) << name << " query " << q;
+      EXPECT_EQ(rec.batches_outside, 0) << name << " query " << q;
+      EXPECT_EQ(rec.opened, large && rec.batches > 0 ? 1 : 0) << name << " query " << q;
+      if (large) {
+        EXPECT_GT(rec.batches, 0) << name << " query " << q;
+      }
+    }
+  }
+  // With a real pool: no scope left open after the query, and the worker sleeps again.
+  const Family& f = family("scale-20000-s1");
+  WorkerPool pool(1);
+  PlanRequest req;
+  req.start = f.queries.queries[0].start;
+  req.goal = f.queries.queries[0].goal;
+  ASSERT_EQ(plan(*f.map, req, StopCondition{}, pool).status, StatusCode::Ok);
+  EXPECT_EQ(pool.warmScopes(), 0u);
+  EXPECT_TRUE(hppm::test::eventually([&] { return pool.sleepingWorkers() == 1; }));
 }
 
 // A real pool (roadmap levels and legs on several threads, legs shortened in their tasks)

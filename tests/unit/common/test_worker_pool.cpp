@@ -1,16 +1,20 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <chrono>
 #include <future>
 #include <mutex>
 #include <set>
 #include <stdexcept>
 #include <thread>
 
+#include "eventually.hpp"
 #include "hppm/common/worker_pool.hpp"
 
 namespace hppm::common {
 namespace {
+
+using hppm::test::eventually;
 
 std::vector<std::function<void()>> counting(std::vector<std::atomic<int>>& hits) {
   std::vector<std::function<void()>> tasks;
@@ -138,6 +142,97 @@ TEST(WorkerPool, DestructorFinishesQueuedJobs) {
     gate.set_value();
   }
   EXPECT_EQ(count.load(), 50);
+}
+
+// Keep-warm scopes (TaskExecutor::keepWarm): while one is open no idle worker sleeps; opening
+// the first wakes the sleeping ones; when the last closes they sleep again.
+TEST(WorkerPool, KeepWarmScopeKeepsIdleWorkersAwakeUntilItCloses) {
+  WorkerPool pool(2);
+  ASSERT_TRUE(eventually([&] { return pool.sleepingWorkers() == 2; }));
+  {
+    const TaskExecutor::KeepWarm warm = pool.keepWarm();
+    EXPECT_TRUE(warm.active());
+    EXPECT_EQ(pool.warmScopes(), 1u);
+    // Woken by the opening, not by work: nothing was queued.
+    ASSERT_TRUE(eventually([&] { return pool.sleepingWorkers() == 0; }));
+    std::vector<std::atomic<int>> hits(16);
+    for (int round = 0; round < 3; ++round) {
+      auto tasks = counting(hits);
+      pool.runAll(tasks);
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));  // > the bounded spin
+      EXPECT_EQ(pool.sleepingWorkers(), 0u) << "round " << round;
+    }
+    for (auto& h : hits) EXPECT_EQ(h.load(), 3);
+  }
+  EXPECT_EQ(pool.warmScopes(), 0u);
+  EXPECT_TRUE(eventually([&] { return pool.sleepingWorkers() == 2; }));
+}
+
+// Scopes are counted, not owned: they nest, overlap across threads and open inside pool
+// tasks (the server's request jobs plan on the pool they run on); the count returns to zero.
+TEST(WorkerPool, KeepWarmScopesNestAndOpenFromInsidePoolTasks) {
+  WorkerPool pool(2);
+  InlineExecutor inline_exec;
+  EXPECT_FALSE(inline_exec.keepWarm().active());
+
+  std::promise<void> opened, release;
+  auto release_future = release.get_future().share();
+  std::promise<void> finished;
+  std::atomic<int> leaves{0};
+  pool.post([&] {
+    const TaskExecutor::KeepWarm outer = pool.keepWarm();
+    {
+      const TaskExecutor::KeepWarm inner = pool.keepWarm();
+      std::vector<std::function<void()>> tasks(8, [&] {
+        const TaskExecutor::KeepWarm in_task = pool.keepWarm();
+        leaves++;
+      });
+      pool.runAll(tasks);
+    }
+    opened.set_value();
+    release_future.wait();
+    finished.set_value();
+  });
+  opened.get_future().get();
+  EXPECT_EQ(leaves.load(), 8);
+  EXPECT_EQ(pool.warmScopes(), 1u);  // the job's outer scope
+  {
+    TaskExecutor::KeepWarm mine = pool.keepWarm();
+    EXPECT_EQ(pool.warmScopes(), 2u);
+    TaskExecutor::KeepWarm moved = std::move(mine);
+    EXPECT_FALSE(mine.active());  // NOLINT(bugprone-use-after-move): moved-from is inactive
+    EXPECT_EQ(pool.warmScopes(), 2u);
+    release.set_value();
+    finished.get_future().get();
+    EXPECT_TRUE(eventually([&] { return pool.warmScopes() == 1; }));
+  }
+  EXPECT_EQ(pool.warmScopes(), 0u);
+  EXPECT_TRUE(eventually([&] { return pool.sleepingWorkers() == 2; }));
+}
+
+// Stopping wins over an open scope: the destructor joins the polling workers promptly (this
+// test hangs otherwise), and a scope that outlives its pool closes without touching it.
+TEST(WorkerPool, DestructionWithAnOpenScopeJoinsAndTheScopeStaysSafe) {
+  TaskExecutor::KeepWarm survivor;
+  std::atomic<int> ran{0};
+  {
+    WorkerPool pool(2);
+    survivor = pool.keepWarm();
+    ASSERT_TRUE(eventually([&] { return pool.sleepingWorkers() == 0; }));
+    // A job still running (and holding its own scope) when the destructor starts.
+    std::promise<void> started;
+    pool.post([&] {
+      const TaskExecutor::KeepWarm in_job = pool.keepWarm();
+      started.set_value();
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      ran++;
+    });
+    started.get_future().get();
+  }
+  EXPECT_EQ(ran.load(), 1);
+  EXPECT_TRUE(survivor.active());
+  survivor = TaskExecutor::KeepWarm();  // closes after the pool is gone
+  EXPECT_FALSE(survivor.active());
 }
 
 }  // namespace

@@ -6,6 +6,10 @@
 /// runAll() called from inside a pool task does not deadlock: the caller runs queued tasks
 /// of its own batch while it waits ("helping"), so nested parallelism is safe with any
 /// number of workers, including 1.
+///
+/// Idle workers poll the queue briefly before sleeping, and keep polling while a keep-warm
+/// scope is open (TaskExecutor::keepWarm(): planRobust opens one per large-map query), so the
+/// query's successive batches find them awake; that costs a core per idle worker meanwhile.
 
 #include <cstddef>
 #include <functional>
@@ -41,7 +45,17 @@ class WorkerPool final : public TaskExecutor {
   /// Number of post()ed jobs that threw (swallowed by the worker's firewall). Thread-safe.
   std::size_t jobExceptions() const;
 
+  /// Keep-warm scopes open now (TaskExecutor::keepWarm()). While it is non-zero, idle
+  /// workers poll the queue (spinning on a core each) instead of sleeping. Thread-safe.
+  std::size_t warmScopes() const;
+  /// Workers asleep on the pool's condition variable now (for tests and status). Thread-safe.
+  std::size_t sleepingWorkers() const;
+
  private:
+  /// Counts the scope in; the returned token counts it out when released. Wakes sleeping
+  /// workers when it is the first open scope.
+  std::shared_ptr<void> openWarmScope() override;
+
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
