@@ -64,7 +64,9 @@ bool relaxVertex(Polyline& p, std::size_t k, const CircleIndex& index) {
   if (ok(1.0)) {
     lo = 1.0;
   } else {
-    for (int it = 0; it < 12; ++it) {
+    // 8 halvings: the vertex stops within 1/256 of its move from the farthest free position
+    // (12 cost 4-6 % more instructions per query for lengths equal to 3-4 digits; issue 9).
+    for (int it = 0; it < 8; ++it) {
       const double mid = 0.5 * (lo + hi);
       if (ok(mid))
         lo = mid;

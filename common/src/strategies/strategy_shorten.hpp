@@ -19,6 +19,6 @@ Polyline shortcutPath(const Polyline& path, const CircleIndex& index);
 /// its neighbours as far as stays free, dropped when the chord itself is free) until a pass
 /// gains less than `rel_tol` of the length or `max_passes` ran or `stop` fires.
 Polyline shortenPath(const Polyline& path, const CircleIndex& index, const StopCondition& stop,
-                     int max_passes = 60, double rel_tol = 1e-7);
+                     int max_passes = 60, double rel_tol = 1e-5);
 
 }  // namespace hppm::common::detail
