@@ -14,20 +14,10 @@ namespace hppm::common::detail {
 
 namespace {
 
-LegOutcome runOne(const PreparedMapData& map, const CircleIndex& index, const LegTask& task,
-                  const PlannerOptions& options, const StopCondition& stop) {
-  const auto t0 = std::chrono::steady_clock::now();
-  LegOutcome out;
-  if (task.straight_when_free && index.segmentFree(task.a, task.b)) {
-    out.track.status = StatusCode::Ok;
-    out.track.points = {task.a, task.b};
-    out.track.lambdas = {0.0, 1.0};
-    out.track.length = distance(task.a, task.b);
-    out.exact = true;
-    out.time_ms =
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-    return out;
-  }
+// The leg traced by HPPM on its local confined map, then checked exactly (and shortened when
+// the task asks).
+void traceOnLocalMap(const PreparedMapData& map, const CircleIndex& index, const LegTask& task,
+                     const PlannerOptions& options, const StopCondition& stop, LegOutcome& out) {
   // Local confined map: exactly the circles meeting the region, in the normalised frame.
   const std::vector<std::uint32_t> ids = circlesInRegion(index, task.roi);
   std::vector<Circle> local;
@@ -52,6 +42,21 @@ LegOutcome runOne(const PreparedMapData& map, const CircleIndex& index, const Le
       out.track.points = shortenPath(out.track.points, index, stop);
       out.track.length = polylineLength(out.track.points);
     }
+  }
+}
+
+LegOutcome runOne(const PreparedMapData& map, const CircleIndex& index, const LegTask& task,
+                  const PlannerOptions& options, const StopCondition& stop) {
+  const auto t0 = std::chrono::steady_clock::now();
+  LegOutcome out;
+  if (task.straight_when_free && index.segmentFree(task.a, task.b)) {
+    out.track.status = StatusCode::Ok;
+    out.track.points = {task.a, task.b};
+    out.track.lambdas = {0.0, 1.0};
+    out.track.length = distance(task.a, task.b);
+    out.exact = true;
+  } else {
+    traceOnLocalMap(map, index, task, options, stop, out);
   }
   out.time_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();

@@ -64,9 +64,14 @@ const Family& family(const std::string& name) {
   return cache.emplace(name, std::move(f)).first->second;
 }
 
+// Query q of the family with default options.
+PlanRequest requestFor(const Family& f, std::size_t q) {
+  return {f.queries.queries[q].start, f.queries.queries[q].goal, {}};
+}
+
 PlanResult planWith(const Family& f, std::size_t q, Strategy s, TaskExecutor& ex,
                     const StopCondition& stop = {}) {
-  PlanRequest req{f.queries.queries[q].start, f.queries.queries[q].goal, {}};
+  PlanRequest req = requestFor(f, q);
   req.options.strategy = s;
   return plan(*f.map, req, stop, ex);
 }
@@ -480,9 +485,7 @@ TEST(RobustStrategy, SerialOnSmallMapsParallelOnLargeOnes) {
     const Family& f = family(name);
     const bool large = f.map->space().circles.size() >= tuning::kParallelMinCircles;
     for (std::size_t q = 0; q < 3; ++q) {
-      PlanRequest req;
-      req.start = f.queries.queries[q].start;
-      req.goal = f.queries.queries[q].goal;
+      const PlanRequest req = requestFor(f, q);
       CountingExecutor counting;
       InlineExecutor inline_exec;
       const PlanResult a = plan(*f.map, req, StopCondition{}, counting);
@@ -524,9 +527,7 @@ TEST(RobustStrategy, LargeMapQueryKeepsTheExecutorWarmUntilItReturns) {
     const Family& f = family(name);
     const bool large = f.map->space().circles.size() >= tuning::kParallelMinCircles;
     for (std::size_t q = 0; q < 3; ++q) {
-      PlanRequest req;
-      req.start = f.queries.queries[q].start;
-      req.goal = f.queries.queries[q].goal;
+      const PlanRequest req = requestFor(f, q);
       WarmRecordingExecutor rec;
       ASSERT_EQ(plan(*f.map, req, StopCondition{}, rec).status, StatusCode::Ok) << name << q;
       EXPECT_EQ(rec.open, 0) << name << " query " << q;
@@ -540,9 +541,7 @@ TEST(RobustStrategy, LargeMapQueryKeepsTheExecutorWarmUntilItReturns) {
   // With a real pool: no scope left open after the query, and the worker sleeps again.
   const Family& f = family("scale-20000-s1");
   WorkerPool pool(1);
-  PlanRequest req;
-  req.start = f.queries.queries[0].start;
-  req.goal = f.queries.queries[0].goal;
+  const PlanRequest req = requestFor(f, 0);
   ASSERT_EQ(plan(*f.map, req, StopCondition{}, pool).status, StatusCode::Ok);
   EXPECT_EQ(pool.warmScopes(), 0u);
   EXPECT_TRUE(hppm::test::eventually([&] { return pool.sleepingWorkers() == 1; }));
@@ -556,9 +555,7 @@ TEST(RobustStrategy, PoolOfAnySizeGivesTheSerialPathOnALargeMap) {
   WorkerPool one(1), three(3);
   InlineExecutor serial;
   for (std::size_t q = 0; q < 4; ++q) {
-    PlanRequest req;
-    req.start = f.queries.queries[q].start;
-    req.goal = f.queries.queries[q].goal;
+    const PlanRequest req = requestFor(f, q);
     const PlanResult s = plan(*f.map, req, StopCondition{}, serial);
     ASSERT_EQ(s.status, StatusCode::Ok) << "query " << q << ": " << s.message;
     for (int round = 0; round < 2; ++round) {
