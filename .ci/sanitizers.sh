@@ -70,13 +70,13 @@ asan() {
 }
 
 # The concurrency tests: ctest name patterns (gtest Suite.Name).
-tsan_tests='WorkerPool|JobScheduler|BoundedQueue|Dedupe|Client\.|ClientSystem|CliFaults|Hardening\.Hostile|ServerLoad|ServerLifecycle'
+tsan_tests='WorkerPool|JobScheduler|BoundedQueue|Dedupe|Client\.|ClientSystem|CliFaults|Hardening\.Hostile|ServerLoad|ServerLifecycle|LatticeRounds|RobustStrategy\.(LargeMapPath|PoolOfAnySize)'
 tsan() {
   local b=$root/build-tsan
   CC=clang-14 CXX=clang++-14 cmake -S . -B "$b" "${san_flags[@]}" -DHPPM_SANITIZE=thread \
     >/dev/null
-  cmake --build "$b" -j"$jobs" --target test_model test_server test_client test_client_system \
-        test_system_hardening test_system_server hppmd hppm_cli
+  cmake --build "$b" -j"$jobs" --target test_model test_strategy test_server test_client \
+        test_client_system test_system_hardening test_system_server hppmd hppm_cli
   ctest --test-dir "$b" -R "$tsan_tests" --output-on-failure -j"$jobs" --timeout 900
 }
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <bit>
 #include <cmath>
 #include <functional>
@@ -534,105 +535,224 @@ LatticeEdges::LatticeEdges(const FreeSpaceGrid& g, const CircleIndex& index)
 
 namespace {
 
-/// The lattice search's per-cell arrays, one set per thread (see roadmapPath).
-struct SearchScratch {
-  std::vector<std::uint32_t> stamp;  // == a search's open mark: g/parent valid; +1: closed
-  std::vector<double> g;
-  std::vector<std::int32_t> parent;
-  std::vector<std::uint32_t> pos;  // open cell's slot in the open list (valid while open)
-  std::uint32_t generation = 0;
+/// One cell's state in one search: g, parent and pos count only when the stamp carries the
+/// search's generation. All four in one struct, so a neighbour visit touches one cache line
+/// (the 1024^2 lattice of scale-200000 spans 24 MB, far more than the caches hold).
+/// stamp = generation << 32 | round << 1 | closed, where round is the round of a
+/// bidirectional search (LatticeRounds) in which the cell was first reached (0 for one-sided
+/// searches and for the origin). The other side of a bidirectional search reads it while this
+/// side writes it (relaxed atomic_ref on both ends); nothing else is shared during a round.
+struct CellState {
+  double g;
+  std::uint64_t stamp;
+  std::int32_t parent;
+  std::uint32_t pos;  // the open cell's slot in the open list
+};
 
-  /// A fresh pair of marks (open, open + 1) never used before on these arrays.
-  std::uint32_t nextGeneration() {
-    if (generation >= std::numeric_limits<std::uint32_t>::max() - 2) {
-      std::fill(stamp.begin(), stamp.end(), 0u);
-      generation = 0;
-    }
-    generation += 2;
-    return generation;
+std::uint64_t loadStamp(const CellState& s) {
+  return std::atomic_ref<const std::uint64_t>(s.stamp).load(std::memory_order_relaxed);
+}
+void storeStamp(CellState& s, std::uint64_t v) {
+  std::atomic_ref<std::uint64_t>(s.stamp).store(v, std::memory_order_relaxed);
+}
+
+/// An open-list entry. Ties on f are broken toward the larger g (deeper nodes first), then by
+/// cell index: a strict total order on distinct entries, so the pop sequence (and the path)
+/// does not depend on the heap's layout.
+struct OpenEntry {
+  double f, g;
+  std::uint32_t c;
+  bool operator>(const OpenEntry& o) const {
+    if (f != o.f) return f > o.f;
+    if (g != o.g) return g < o.g;
+    return c > o.c;
   }
 };
 
-/// Grids up to this many cells (1024^2: 16 MB) reuse the thread's arrays; the rare finer
-/// refinements allocate their own so that no thread keeps more.
+/// A search's per-cell arrays and open-list storage, reused across searches: logically fresh
+/// for every search (generation stamps; no O(cells) reset, no fresh pages per query).
+struct SearchScratch {
+  std::vector<CellState> cell;
+  std::vector<OpenEntry> open;
+  std::uint32_t generation = 0;
+
+  /// Sized for `cells` and stamped with a generation never used before on these arrays.
+  std::uint64_t begin(std::size_t cells) {
+    if (cell.size() < cells) cell.resize(cells, CellState{0.0, 0, 0, 0});
+    if (generation == std::numeric_limits<std::uint32_t>::max()) {
+      for (CellState& s : cell) s.stamp = 0;
+      generation = 0;
+    }
+    ++generation;
+    open.clear();
+    return std::uint64_t{generation} << 32;
+  }
+};
+
+/// Scratch arrays are leased from one process-wide pool: a bidirectional search's sides move
+/// between threads from round to round, so the arrays belong to the search, not to a thread.
+/// Up to kKeptScratches arrays of at most kScratchMaxCells cells (1024^2: 24 MB) stay for the
+/// next searches; finer grids' arrays are freed after use.
 constexpr std::size_t kScratchMaxCells = std::size_t{1} << 20;
+constexpr std::size_t kKeptScratches = 4;
 
-void fit(SearchScratch& s, std::size_t cells) {
-  if (s.stamp.size() < cells) {
-    s.stamp.resize(cells, 0u);
-    s.g.resize(cells);
-    s.parent.resize(cells);
-    s.pos.resize(cells);
+class ScratchPool {
+ public:
+  static ScratchPool& instance() {
+    static ScratchPool pool;
+    return pool;
   }
-}
-
-}  // namespace
-
-std::optional<Polyline> roadmapPath(const FreeSpaceGrid& grid, const CircleIndex& index, Vec2 start,
-                                    Vec2 goal, const StopCondition& stop, StatusCode& stop_code,
-                                    const LatticeEdges* edges, double heuristic_weight,
-                                    ReachMemo memo) {
-  stop_code = StatusCode::Ok;
-  const std::size_t n = grid.cells();
-  Lattice lat{grid, index, edges, std::vector<std::uint8_t>(edges != nullptr ? 0 : n, kUnknown)};
-  const std::int64_t s = attachCell(lat, start);
-  const std::int64_t t = attachCell(lat, goal);
-  if (s < 0 || t < 0) return std::nullopt;
-  if (memo.cache != nullptr &&
-      memo.cache->knownApart(memo.cells_per_side, static_cast<std::size_t>(s),
-                             static_cast<std::size_t>(t))) {
-    return std::nullopt;  // an exhausted search from s or t already showed it
+  /// The smallest kept scratch of at least `cells` cells, else the largest kept, else a new one.
+  std::unique_ptr<SearchScratch> acquire(std::size_t cells) {
+    std::lock_guard lock(mutex_);
+    std::size_t pick = kept_.size();
+    for (std::size_t k = 0; k < kept_.size(); ++k) {
+      const std::size_t have = kept_[k]->cell.size();
+      if (pick == kept_.size()) {
+        pick = k;
+        continue;
+      }
+      const std::size_t best = kept_[pick]->cell.size();
+      const bool fits = have >= cells, best_fits = best >= cells;
+      if ((fits && (!best_fits || have < best)) || (!fits && !best_fits && have > best)) pick = k;
+    }
+    if (pick == kept_.size()) return std::make_unique<SearchScratch>();
+    std::unique_ptr<SearchScratch> s = std::move(kept_[pick]);
+    kept_.erase(kept_.begin() + static_cast<std::ptrdiff_t>(pick));
+    return s;
   }
-  std::vector<std::uint32_t> closed_cells;  // with a memo: the component, should it exhaust
-  const int nx = grid.nx(), ny = grid.ny();
-  const double cw = grid.cellWidth(), ch = grid.cellHeight();
-  const Vec2 target = grid.centre(static_cast<int>(t % nx), static_cast<int>(t / nx));
+  void release(std::unique_ptr<SearchScratch> s) {
+    if (s->cell.size() > kScratchMaxCells) return;
+    std::lock_guard lock(mutex_);
+    if (kept_.size() < kKeptScratches) kept_.push_back(std::move(s));
+  }
+
+ private:
+  std::mutex mutex_;
+  std::vector<std::unique_ptr<SearchScratch>> kept_;
+};
+
+/// One direction of a lattice A*: f = g + weight * |centre - aim|, moves in kMoves order,
+/// no re-opening of closed cells. A binary heap with one entry per open cell (decrease-key
+/// through CellState::pos) instead of pushing a duplicate per improvement: the greedy fine
+/// search re-opened cells so often that two of three pops were stale (narrow: 17k pops for
+/// 6k cells). The order is total, so the cells close in the same sequence either way.
+class LatticeFront {
+ public:
+  LatticeFront(const FreeSpaceGrid& grid, const CircleIndex& index, const LatticeEdges* edges,
+               double weight)
+      : lat_{grid, index, edges,
+             std::vector<std::uint8_t>(edges != nullptr ? 0 : grid.cells(), kUnknown)},
+        weight_(weight),
+        scratch_(ScratchPool::instance().acquire(grid.cells())) {
+    gen_ = scratch_->begin(grid.cells());
+    const double cw = grid.cellWidth(), ch = grid.cellHeight();
+    for (int k = 0; k < 16; ++k) {
+      step_cost_[k] = std::hypot(kMoves[k][0] * cw, kMoves[k][1] * ch);
+      offset_[k] = kMoves[k][0] + static_cast<std::int64_t>(kMoves[k][1]) * grid.nx();
+    }
+  }
+  ~LatticeFront() { ScratchPool::instance().release(std::move(scratch_)); }
+  LatticeFront(const LatticeFront&) = delete;
+  LatticeFront& operator=(const LatticeFront&) = delete;
+
+  Lattice& lattice() { return lat_; }
+  /// Opens `origin` (g = 0, round 0) and aims the heuristic at cell `aim`.
+  void start(std::size_t origin, std::size_t aim) {
+    const int nx = lat_.g.nx();
+    aim_ = lat_.g.centre(static_cast<int>(aim % nx), static_cast<int>(aim / nx));
+    CellState& s = scratch_->cell[origin];
+    storeStamp(s, gen_);
+    s.g = 0.0;
+    s.parent = -1;
+    push({heuristic(static_cast<int>(origin % nx), static_cast<int>(origin / nx)), 0.0,
+          static_cast<std::uint32_t>(origin)},
+         false);
+  }
+  /// Cells reached from now on are stamped with this round.
+  void setRound(std::uint32_t round) { round_ = std::uint64_t{round} << 1; }
+
+  bool empty() const { return scratch_->open.empty(); }
+  /// The least f on the open list (+inf when empty).
+  double topF() const {
+    return empty() ? std::numeric_limits<double>::infinity() : scratch_->open.front().f;
+  }
+  /// Whether cell c was reached (opened) by this search in a round before `round`. Safe while
+  /// the search is advancing on another thread: the answer depends only on what happened
+  /// before `round`.
+  bool reachedBefore(std::size_t c, std::uint32_t round) const {
+    const std::uint64_t st = loadStamp(scratch_->cell[c]);
+    return ours(st) && ((st & 0xffffffffu) >> 1) < round;
+  }
+  /// g and parent of a reached cell (not while the search advances).
+  double g(std::size_t c) const { return scratch_->cell[c].g; }
+  std::int32_t parent(std::size_t c) const { return scratch_->cell[c].parent; }
+
+  /// Closes the open cell of least f (the list must not be empty), opens or improves its
+  /// neighbours and returns it.
+  std::uint32_t closeNext() {
+    std::vector<CellState>& cell = scratch_->cell;
+    const std::uint32_t c = pop();
+    CellState& cs = cell[c];
+    storeStamp(cs, loadStamp(cs) | 1u);
+    const FreeSpaceGrid& grid = lat_.g;
+    const int nx = grid.nx(), ny = grid.ny();
+    const int i = static_cast<int>(c % nx), j = static_cast<int>(c / nx);
+    const double gc = cs.g;
+    // Reaching m: its state becomes this search's open m with g ng and parent c.
+    auto relax = [&](std::size_t m, int k, bool open) {
+      const double ng = gc + step_cost_[k];
+      CellState& ms = cell[m];
+      if (open && !(ng < ms.g)) return;
+      if (!open) storeStamp(ms, gen_ | round_);
+      ms.g = ng;
+      ms.parent = static_cast<std::int32_t>(c);
+      push({ng + weight_ * heuristic(i + kMoves[k][0], j + kMoves[k][1]), ng,
+            static_cast<std::uint32_t>(m)},
+           open);
+    };
+    if (lat_.pre != nullptr) {
+      // The lattice decided in advance: its mask holds exactly the free moves to free nodes
+      // inside the grid, so neither bounds nor geometry are looked at.
+      for (unsigned mv = lat_.pre->moves(c); mv != 0; mv &= mv - 1) {
+        const int k = std::countr_zero(mv);
+        const std::size_t m = static_cast<std::size_t>(static_cast<std::int64_t>(c) + offset_[k]);
+        const std::uint64_t st = loadStamp(cell[m]);
+        const bool mine = ours(st);
+        if (mine && (st & 1u)) continue;  // closed
+        relax(m, k, mine);
+      }
+      return c;
+    }
+    for (int k = 0; k < 16; ++k) {
+      const int a = i + kMoves[k][0], b = j + kMoves[k][1];
+      if (a < 0 || b < 0 || a >= nx || b >= ny) continue;
+      const std::size_t m = grid.index(a, b);
+      const std::uint64_t st = loadStamp(cell[m]);
+      const bool mine = ours(st);
+      if (mine && (st & 1u)) continue;
+      if (mine && !(gc + step_cost_[k] < cell[m].g)) continue;
+      if (!lat_.edgeFree(i, j, k)) continue;
+      relax(m, k, mine);
+    }
+    return c;
+  }
+
+ private:
   // sqrt of the squared distance: std::hypot (distance()) costs several times more and its
   // overflow care is not needed inside the unit-scale grid.
-  auto heuristic = [&](int i, int j) {
-    const Vec2 d = grid.centre(i, j) - target;
+  /// Whether a stamp is this search's (gen_'s low half is zero).
+  bool ours(std::uint64_t st) const { return (st ^ gen_) <= 0xffffffffu; }
+  double heuristic(int i, int j) const {
+    const Vec2 d = lat_.g.centre(i, j) - aim_;
     return std::sqrt(d.x * d.x + d.y * d.y);
-  };
-  // Per-thread search state reused across searches: a cell's g and parent count only when its
-  // stamp is this search's (no O(cells) reset, no fresh pages for every query; a 512^2 grid
-  // needs 4 MB). Logically fresh for every search, so the result is the same.
-  thread_local SearchScratch reused;
-  SearchScratch own;
-  SearchScratch& sc = n <= kScratchMaxCells ? reused : own;
-  fit(sc, n);
-  const std::uint32_t open_mark = sc.nextGeneration(), closed_mark = open_mark + 1;
-  auto gcost = [&](std::size_t c) {
-    return sc.stamp[c] == open_mark || sc.stamp[c] == closed_mark
-               ? sc.g[c]
-               : std::numeric_limits<double>::infinity();
-  };
-  auto isClosed = [&](std::size_t c) { return sc.stamp[c] == closed_mark; };
-  // Ties on f are broken toward the larger g (deeper nodes first), then by cell index: a strict
-  // total order on distinct entries, so the pop sequence (and the path) does not depend on the
-  // heap's layout.
-  struct Entry {
-    double f, g;
-    std::uint32_t c;
-    bool operator>(const Entry& o) const {
-      if (f != o.f) return f > o.f;
-      if (g != o.g) return g < o.g;
-      return c > o.c;
-    }
-  };
-  // The open list's storage is the thread's too (cleared, capacity kept).
-  thread_local std::vector<Entry> reused_open;
-  std::vector<Entry> own_open;
-  std::vector<Entry>& open = n <= kScratchMaxCells ? reused_open : own_open;
-  open.clear();
-  // A binary heap with one entry per open cell (decrease-key through sc.pos) instead of
-  // pushing a duplicate per improvement: the greedy fine search re-opened cells so often
-  // that two of three pops were stale (narrow: 17k pops for 6k cells). The order is total,
-  // so the cells are closed in exactly the sequence the lazy heap closed them.
-  auto place = [&](std::size_t i, const Entry& e) {
-    open[i] = e;
-    sc.pos[e.c] = static_cast<std::uint32_t>(i);
-  };
-  auto siftDown = [&](std::size_t i, const Entry& e) {
+  }
+  void place(std::size_t i, const OpenEntry& e) {
+    scratch_->open[i] = e;
+    scratch_->cell[e.c].pos = static_cast<std::uint32_t>(i);
+  }
+  void siftDown(std::size_t i, const OpenEntry& e) {
+    std::vector<OpenEntry>& open = scratch_->open;
     const std::size_t size = open.size();
     for (;;) {
       const std::size_t l = 2 * i + 1;
@@ -643,8 +763,9 @@ std::optional<Polyline> roadmapPath(const FreeSpaceGrid& grid, const CircleIndex
       i = best;
     }
     place(i, e);
-  };
-  auto siftUp = [&](std::size_t i, const Entry& e) {
+  }
+  void siftUp(std::size_t i, const OpenEntry& e) {
+    std::vector<OpenEntry>& open = scratch_->open;
     while (i > 0) {
       const std::size_t up = (i - 1) / 2;
       if (!(open[up] > e)) break;
@@ -652,109 +773,203 @@ std::optional<Polyline> roadmapPath(const FreeSpaceGrid& grid, const CircleIndex
       i = up;
     }
     place(i, e);
-  };
+  }
   // `queued`: the cell is open (has an entry), which e replaces (lower g).
-  auto push = [&](const Entry& e, bool queued) {
+  void push(const OpenEntry& e, bool queued) {
+    std::vector<OpenEntry>& open = scratch_->open;
     if (!queued) {
       open.push_back(e);
       siftUp(open.size() - 1, e);
       return;
     }
-    const std::size_t i = sc.pos[e.c];
+    const std::size_t i = scratch_->cell[e.c].pos;
     if (i > 0 && open[(i - 1) / 2] > e) {
       siftUp(i, e);
     } else {
       siftDown(i, e);
     }
-  };
-  auto pop = [&]() {
+  }
+  std::uint32_t pop() {
+    std::vector<OpenEntry>& open = scratch_->open;
     const std::uint32_t top = open.front().c;
-    const Entry last = open.back();
+    const OpenEntry last = open.back();
     open.pop_back();
     if (!open.empty()) siftDown(0, last);
     return top;
-  };
-  sc.stamp[s] = open_mark;
-  sc.g[s] = 0.0;
-  sc.parent[s] = -1;
-  push({heuristic(static_cast<int>(s % nx), static_cast<int>(s / nx)), 0.0,
-        static_cast<std::uint32_t>(s)},
-       false);
-  double step_cost[16];
-  std::int64_t offset[16];
-  for (int k = 0; k < 16; ++k) {
-    step_cost[k] = std::hypot(kMoves[k][0] * cw, kMoves[k][1] * ch);
-    offset[k] = kMoves[k][0] + static_cast<std::int64_t>(kMoves[k][1]) * nx;
   }
+
+  Lattice lat_;
+  const double weight_;
+  std::unique_ptr<SearchScratch> scratch_;
+  std::uint64_t gen_ = 0;    // generation << 32
+  std::uint64_t round_ = 0;  // round << 1
+  Vec2 aim_{};
+  double step_cost_[16];
+  std::int64_t offset_[16];
+};
+
+/// The polyline start -> cell centres -> goal (consecutive duplicates dropped).
+Polyline throughCells(const FreeSpaceGrid& grid, Vec2 start, const std::vector<std::size_t>& cells,
+                      Vec2 goal) {
+  const int nx = grid.nx();
+  Polyline path;
+  path.reserve(cells.size() + 2);
+  path.push_back(start);
+  for (const std::size_t c : cells) {
+    const Vec2 p = grid.centre(static_cast<int>(c % nx), static_cast<int>(c / nx));
+    if (!(p == path.back())) path.push_back(p);
+  }
+  if (!(goal == path.back())) path.push_back(goal);
+  return path;
+}
+
+/// The cells of `front`'s parent chain from its origin to c.
+std::vector<std::size_t> chainTo(const LatticeFront& front, std::size_t c) {
+  std::vector<std::size_t> cells;
+  for (std::int64_t k = static_cast<std::int64_t>(c); k >= 0; k = front.parent(k)) {
+    cells.push_back(static_cast<std::size_t>(k));
+  }
+  std::reverse(cells.begin(), cells.end());
+  return cells;
+}
+
+}  // namespace
+
+std::optional<Polyline> roadmapPath(const FreeSpaceGrid& grid, const CircleIndex& index, Vec2 start,
+                                    Vec2 goal, const StopCondition& stop, StatusCode& stop_code,
+                                    const LatticeEdges* edges, double heuristic_weight,
+                                    ReachMemo memo) {
+  stop_code = StatusCode::Ok;
+  LatticeFront front(grid, index, edges, heuristic_weight);
+  const std::int64_t s = attachCell(front.lattice(), start);
+  const std::int64_t t = attachCell(front.lattice(), goal);
+  if (s < 0 || t < 0) return std::nullopt;
+  if (memo.cache != nullptr &&
+      memo.cache->knownApart(memo.cells_per_side, static_cast<std::size_t>(s),
+                             static_cast<std::size_t>(t))) {
+    return std::nullopt;  // an exhausted search from s or t already showed it
+  }
+  std::vector<std::uint32_t> closed_cells;  // with a memo: the component, should it exhaust
+  front.start(static_cast<std::size_t>(s), static_cast<std::size_t>(t));
   std::size_t pops = 0;
-  bool found = false;
-  while (!open.empty()) {
-    const std::uint32_t c = pop();
-    sc.stamp[c] = closed_mark;
+  while (!front.empty()) {
+    const std::uint32_t c = front.closeNext();
     if (memo.cache != nullptr) closed_cells.push_back(c);
     if (static_cast<std::int64_t>(c) == t) {
-      found = true;
-      break;
+      return throughCells(grid, start, chainTo(front, c), goal);
     }
     if ((++pops & 1023u) == 0) {
       stop_code = stop.check();
       if (stop_code != StatusCode::Ok) return std::nullopt;
     }
-    const int i = static_cast<int>(c % nx), j = static_cast<int>(c / nx);
-    const double gc = sc.g[c];
-    if (edges != nullptr) {
-      // The lattice decided in advance: its mask holds exactly the free moves to free nodes
-      // inside the grid, so neither bounds nor geometry are looked at (moves in order k).
-      for (unsigned mv = edges->moves(c); mv != 0; mv &= mv - 1) {
-        const int k = std::countr_zero(mv);
-        const std::size_t m = static_cast<std::size_t>(static_cast<std::int64_t>(c) + offset[k]);
-        const std::uint32_t st = sc.stamp[m];
-        if (st == closed_mark) continue;
-        const double ng = gc + step_cost[k];
-        if (st == open_mark && !(ng < sc.g[m])) continue;
-        sc.stamp[m] = open_mark;
-        sc.g[m] = ng;
-        sc.parent[m] = static_cast<std::int32_t>(c);
-        push({ng + heuristic_weight * heuristic(i + kMoves[k][0], j + kMoves[k][1]), ng,
-              static_cast<std::uint32_t>(m)},
-             st == open_mark);
+  }
+  // Exhausted (not stopped): closed_cells is s's whole lattice component.
+  if (memo.cache != nullptr) memo.cache->recordReach(memo.cells_per_side, closed_cells);
+  return std::nullopt;
+}
+
+struct LatticeRounds::Impl {
+  Impl(const FreeSpaceGrid& g, const CircleIndex& index, const LatticeEdges* edges, double w)
+      : grid(g), weight(w), side{{{g, index, edges, w}, {}}, {{g, index, edges, w}, {}}} {}
+
+  struct Side {
+    LatticeFront front;
+    std::vector<std::uint32_t> meets;  // cells closed this round that the other side reached
+  };
+  const FreeSpaceGrid& grid;
+  const double weight;
+  Side side[2];
+  Vec2 ends[2]{};
+  std::uint32_t round = 1;
+  double best = std::numeric_limits<double>::infinity();  // mu: the best meeting's length
+  std::int64_t best_cell = -1;
+  bool finished = false;
+  std::optional<Polyline> path;
+  StatusCode stop_code = StatusCode::Ok;
+};
+
+LatticeRounds::LatticeRounds(const FreeSpaceGrid& grid, const CircleIndex& index, Vec2 start,
+                             Vec2 goal, const LatticeEdges* edges, double heuristic_weight)
+    : impl_(std::make_unique<Impl>(grid, index, edges, heuristic_weight)) {
+  Impl& m = *impl_;
+  m.ends[0] = start;
+  m.ends[1] = goal;
+  const std::int64_t s = attachCell(m.side[0].front.lattice(), start);
+  const std::int64_t t = attachCell(m.side[1].front.lattice(), goal);
+  if (s < 0 || t < 0) {
+    m.finished = true;
+    return;
+  }
+  m.side[0].front.start(static_cast<std::size_t>(s), static_cast<std::size_t>(t));
+  m.side[1].front.start(static_cast<std::size_t>(t), static_cast<std::size_t>(s));
+}
+
+LatticeRounds::~LatticeRounds() = default;
+
+bool LatticeRounds::finished() const {
+  return impl_->finished;
+}
+
+void LatticeRounds::advance(int which, std::size_t pops) {
+  Impl& m = *impl_;
+  if (m.finished) return;
+  Impl::Side& me = m.side[which];
+  const LatticeFront& other = m.side[1 - which].front;
+  me.front.setRound(m.round);
+  me.meets.clear();
+  // Once the least f here reaches the best meeting so far, settle() stops the search (below):
+  // closing more cannot change its answer.
+  for (std::size_t k = 0; k < pops && !me.front.empty() && m.weight * me.front.topF() < m.best;
+       ++k) {
+    const std::uint32_t c = me.front.closeNext();
+    if (other.reachedBefore(c, m.round)) me.meets.push_back(c);
+  }
+}
+
+void LatticeRounds::settle(const StopCondition& stop) {
+  Impl& m = *impl_;
+  if (m.finished) return;
+  // Every meeting of this round: a cell one side closed that the other had reached before the
+  // round (its g and parent chain are a path to the other end). Both states are at rest now.
+  for (const Impl::Side& sd : m.side) {
+    for (const std::uint32_t c : sd.meets) {
+      const double len = m.side[0].front.g(c) + m.side[1].front.g(c);
+      if (len < m.best || (len == m.best && static_cast<std::int64_t>(c) < m.best_cell)) {
+        m.best = len;
+        m.best_cell = c;
       }
-      continue;
-    }
-    for (int k = 0; k < 16; ++k) {
-      const int a = i + kMoves[k][0], b = j + kMoves[k][1];
-      if (a < 0 || b < 0 || a >= nx || b >= ny) continue;
-      const std::size_t m = grid.index(a, b);
-      if (isClosed(m)) continue;
-      const double ng = gc + step_cost[k];
-      if (!(ng < gcost(m))) continue;
-      if (!lat.edgeFree(i, j, k)) continue;
-      const bool queued = sc.stamp[m] == open_mark;
-      sc.stamp[m] = open_mark;
-      sc.g[m] = ng;
-      sc.parent[m] = static_cast<std::int32_t>(c);
-      push({ng + heuristic_weight * heuristic(a, b), ng, static_cast<std::uint32_t>(m)}, queued);
     }
   }
-  if (!found) {
-    // Exhausted (not stopped): closed_cells is s's whole lattice component.
-    if (memo.cache != nullptr) memo.cache->recordReach(memo.cells_per_side, closed_cells);
-    return std::nullopt;
+  ++m.round;
+  const bool exhausted = m.side[0].front.empty() || m.side[1].front.empty();
+  // Any lattice path shorter than mu would still have a cell open on each side with (for
+  // weight 1) f below mu; with none left on one side, mu is the answer (weight w: within w of
+  // the lattice optimum, as the one-sided search).
+  if (m.best_cell >= 0 && (exhausted || !(m.weight * m.side[0].front.topF() < m.best) ||
+                           !(m.weight * m.side[1].front.topF() < m.best))) {
+    std::vector<std::size_t> cells = chainTo(m.side[0].front, m.best_cell);
+    const std::vector<std::size_t> back = chainTo(m.side[1].front, m.best_cell);
+    cells.insert(cells.end(), back.rbegin() + 1, back.rend());
+    m.path = throughCells(m.grid, m.ends[0], cells, m.ends[1]);
+    m.finished = true;
+    return;
   }
-  Polyline cells;
-  for (std::int64_t c = t; c >= 0; c = sc.parent[c]) {
-    cells.push_back(grid.centre(static_cast<int>(c % nx), static_cast<int>(c / nx)));
-    if (c == s) break;
+  if (exhausted) {
+    // One side closed its whole component without meeting the other's origin (reached in
+    // round 0): no lattice path.
+    m.finished = true;
+    return;
   }
-  std::reverse(cells.begin(), cells.end());
-  Polyline path;
-  path.reserve(cells.size() + 2);
-  path.push_back(start);
-  for (const Vec2& p : cells) {
-    if (!(p == path.back())) path.push_back(p);
-  }
-  if (!(goal == path.back())) path.push_back(goal);
-  return path;
+  m.stop_code = stop.check();
+  if (m.stop_code != StatusCode::Ok) m.finished = true;
+}
+
+const std::optional<Polyline>& LatticeRounds::path() const {
+  return impl_->path;
+}
+
+StatusCode LatticeRounds::stopCode() const {
+  return impl_->stop_code;
 }
 
 bool sameWinding(const Polyline& p, const Polyline& q, const std::vector<Circle>& circles) {

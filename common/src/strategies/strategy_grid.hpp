@@ -225,6 +225,44 @@ std::optional<Polyline> roadmapPath(const FreeSpaceGrid& grid, const CircleIndex
                                     double heuristic_weight = tuning::kLatticeHeuristicWeight,
                                     ReachMemo memo = {});
 
+/// The lattice A* of roadmapPath run from both ends at once, in rounds, so that two threads
+/// share one search (issue 9: the base level's one-sided search ran alone on one thread while
+/// the other finished the coarser level in half the time, which capped 2 threads at 1.5x).
+/// A round is advance(0) (the side from start) and advance(1) (the side from goal), which may
+/// run at the same time on different threads (each writes only its own side; the only
+/// cross-side read is whether a cell was reached in an earlier round), then settle() on one
+/// thread. Each side closes cells in A* order towards the other end (heuristic weight as
+/// roadmapPath's); a cell one side closes that the other reached in an earlier round is a
+/// meeting, mu its g on both sides. settle() stops at the best meeting once one side's least
+/// open f is no less than mu (weight 1: no shorter lattice path can remain; weight w: within
+/// w of the lattice optimum, as the one-sided search), or with no path when a side exhausts
+/// its component. What a round does depends only on the state after the previous one, so
+/// the answer is the same on one thread or two, in any order. Same contract otherwise as
+/// roadmapPath without a memo.
+class LatticeRounds {
+ public:
+  LatticeRounds(const FreeSpaceGrid& grid, const CircleIndex& index, Vec2 start, Vec2 goal,
+                const LatticeEdges* edges, double heuristic_weight);
+  ~LatticeRounds();
+  LatticeRounds(const LatticeRounds&) = delete;
+  LatticeRounds& operator=(const LatticeRounds&) = delete;
+
+  /// Whether the answer is in (path(), stopCode()); then advance() and settle() do nothing.
+  bool finished() const;
+  /// One round of side `side` (0: from start, 1: from goal): closes up to `pops` cells.
+  void advance(int side, std::size_t pops);
+  /// After both sides' advance() of a round: records the round's meetings, decides whether
+  /// the search is finished and checks `stop` (Timeout/Cancelled end it, in stopCode()).
+  void settle(const StopCondition& stop);
+  /// Once finished: the path (as roadmapPath's), or nullopt for no lattice path or a stop.
+  const std::optional<Polyline>& path() const;
+  StatusCode stopCode() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
 /// Whether the closed loop p (A -> B) followed by q reversed (B -> A) has winding number 0
 /// around every circle centre, i.e. p and q pass every circle on the same side. For the
 /// shortcut roadmap corridors the robust strategy compares this is their homotopy class

@@ -9,7 +9,8 @@
 //    its lattice decided once per map, LatticeEdges) at the base resolution and half it, and at
 //    twice it when those two disagree (different homotopy classes, sameWinding, with lengths
 //    more than kFineLevelAgreement apart, or one found none; that third opinion on the class
-//    is a greedy search, kFineLatticeHeuristicWeight); each roadmap is shortcut (greedy
+//    is a greedy search, kFineLatticeHeuristicWeight; on maps of kParallelMinCircles or more
+//    each level's search runs from both ends, LatticeRounds); each roadmap is shortcut (greedy
 //    visibility, exact checks; tuning::kCorridorShortenPasses relaxation passes) into a corridor
 //    and the shortest corridor picks the homotopy class. When no lattice connects the points: flood
 //    fill again, refine the resolution, up to kMaxRoadmapCells; still undecided -> Failed, saying
@@ -30,10 +31,12 @@
 // task also shortens its own curve, so most of step 4's work runs in parallel too, and the
 // roadmap levels are handed out finest first (the caller takes the longest search).
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <functional>
 #include <limits>
+#include <memory>
 #include <optional>
 #include <string>
 
@@ -146,11 +149,17 @@ class RoadmapSearch {
   }
 
  private:
+  // The levels' lattice searches, then their corridors. On maps that run in parallel
+  // (kParallelMinCircles) each search runs from both ends (searchTwoSided); smaller maps run
+  // serially, where the one-sided search is the cheaper (issue 9, callgrind over the bench
+  // queries: two-sided paper-200 +28 % instructions, narrow +45 %, mostly in the legs its
+  // differently shaped lattice paths give), so it stays. Decided by the map: the same path for
+  // any thread count.
   void searchInParallel(std::vector<Roadmap>& attempts, TaskExecutor& executor) {
-    // The finest (most expensive) level first: the calling thread claims jobs[0] at once,
-    // a pool thread the next when it gets to it, so a late helper leaves the caller the long
-    // search and itself the short one instead of the reverse. Each job writes only its own
-    // attempt, so which thread runs which does not change the result.
+    if (map_.space.circles.size() >= tuning::kParallelMinCircles) {
+      searchTwoSided(attempts, executor);
+      return;
+    }
     std::vector<std::function<void()>> jobs;
     for (auto it = attempts.rbegin(); it != attempts.rend(); ++it) {
       jobs.emplace_back([this, ptr = &*it]() noexcept {
@@ -166,6 +175,83 @@ class RoadmapSearch {
       });
     }
     executor.runAll(jobs);
+  }
+
+  // Each level's search from both ends (LatticeRounds), in rounds, then the corridors. A round
+  // hands every unfinished search's two sides to the executor at once, the finest level first
+  // (its sides are the longest), so two threads share the levels and each level's two halves
+  // (the one-sided base search alone took 1.5-3x the coarser level's, which capped 2 threads
+  // near 1.5x); settle() runs between rounds on this thread. Each job writes only its own side
+  // or attempt, so which thread runs which does not change the result.
+  void searchTwoSided(std::vector<Roadmap>& attempts, TaskExecutor& executor) {
+    const std::size_t n = attempts.size();
+    std::vector<std::unique_ptr<LatticeRounds>> searches(n);
+    std::vector<std::shared_ptr<const FreeSpaceGrid>> grids(n);
+    std::vector<std::atomic<bool>> broken(n);  // a side or settle() threw: Internal
+    std::size_t pops = 0;
+    for (std::size_t k = 0; k < n; ++k) {
+      try {
+        grids[k] = map_.roadmaps->grid(attempts[k].level);
+        searches[k] = std::make_unique<LatticeRounds>(
+            *grids[k], index_, a_, b_, map_.roadmaps->edges(attempts[k].level), attempts[k].weight);
+        pops = std::max(pops, roundPops(grids[k]->cells()));
+      } catch (...) {
+        broken[k].store(true, std::memory_order_relaxed);
+      }
+    }
+    std::vector<std::function<void()>> jobs;
+    for (;;) {
+      jobs.clear();
+      for (std::size_t k = n; k-- > 0;) {
+        if (broken[k].load(std::memory_order_relaxed) || searches[k]->finished()) continue;
+        for (int side = 0; side < 2; ++side) {
+          jobs.emplace_back([&, k, side]() noexcept {
+            try {
+              searches[k]->advance(side, pops);
+            } catch (...) {
+              broken[k].store(true, std::memory_order_relaxed);
+            }
+          });
+        }
+      }
+      if (jobs.empty()) break;
+      executor.runAll(jobs);
+      for (std::size_t k = 0; k < n; ++k) {
+        if (broken[k].load(std::memory_order_relaxed) || searches[k]->finished()) continue;
+        try {
+          searches[k]->settle(stop_);
+        } catch (...) {
+          broken[k].store(true, std::memory_order_relaxed);
+        }
+      }
+    }
+    jobs.clear();
+    for (std::size_t k = n; k-- > 0;) {
+      Roadmap& at = attempts[k];
+      if (broken[k].load(std::memory_order_relaxed)) {
+        at.stop_code = StatusCode::Internal;
+        continue;
+      }
+      at.path = searches[k]->path();
+      at.stop_code = searches[k]->stopCode();
+      if (!at.path) continue;
+      jobs.emplace_back([this, ptr = &at]() noexcept {
+        try {
+          ptr->corridor = corridorOf(*ptr->path);
+        } catch (...) {
+          ptr->path.reset();
+          ptr->stop_code = StatusCode::Internal;
+        }
+      });
+    }
+    executor.runAll(jobs);
+  }
+
+  // Cells each side of a lattice search closes per round: about a thousandth of the grid,
+  // 32 to 1024. Rounds of 0.1-0.2 ms on the large grids keep the hand-off cost small; the
+  // round also bounds how far a side runs past the meeting before settle() sees it.
+  static std::size_t roundPops(std::size_t cells) {
+    return std::clamp<std::size_t>(cells >> 10, 32, 1024);
   }
 
   // No lattice connected A and B: finer and finer grids, each with the flood fill, up to

@@ -18,7 +18,7 @@ hppm_add_test(NAME test_numerics LABEL unit
   LIBS hppm::common)
 target_include_directories(test_numerics PRIVATE ${PROJECT_SOURCE_DIR}/common/src)
 hppm_add_test(NAME test_strategy LABEL unit
-  SOURCES test_strategy.cpp
+  SOURCES test_strategy.cpp test_lattice_rounds.cpp
   LIBS hppm::common nlohmann_json::nlohmann_json)
 target_include_directories(test_strategy PRIVATE ${PROJECT_SOURCE_DIR}/common/src)
 # Occupancy grids: importers, the grid -> circles cover (exact proofs), the grid-side check.

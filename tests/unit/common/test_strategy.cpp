@@ -501,6 +501,44 @@ TEST(RobustStrategy, SerialOnSmallMapsParallelOnLargeOnes) {
   }
 }
 
+// Whichever thread runs which task and in which order, a large map's path is the serial one:
+// the two-sided lattice searches hand their sides out in rounds (LatticeRounds), and an
+// executor that runs every batch last task first, on two threads, changes nothing.
+class ReversingExecutor final : public TaskExecutor {
+ public:
+  void runAll(std::vector<std::function<void()>>& tasks) override {
+    ++batches;
+    max_batch = std::max(max_batch, tasks.size());
+    if (tasks.size() < 2) {
+      for (auto& t : tasks) t();
+      return;
+    }
+    // The last task on another thread while this one runs the rest backwards.
+    std::thread other(tasks.back());
+    for (std::size_t k = tasks.size() - 1; k-- > 0;) tasks[k]();
+    other.join();
+  }
+  unsigned concurrency() const override { return 2; }
+  int batches = 0;
+  std::size_t max_batch = 0;
+};
+
+TEST(RobustStrategy, LargeMapPathDoesNotDependOnTaskOrderOrThread) {
+  const Family& f = family("scale-20000-s1");
+  for (std::size_t q = 0; q < 3; ++q) {
+    const PlanRequest req = requestFor(f, q);
+    ReversingExecutor reversing;
+    InlineExecutor inline_exec;
+    const PlanResult a = plan(*f.map, req, StopCondition{}, reversing);
+    const PlanResult b = plan(*f.map, req, StopCondition{}, inline_exec);
+    ASSERT_EQ(a.status, StatusCode::Ok) << "query " << q << ": " << a.message;
+    EXPECT_EQ(a.path, b.path) << "query " << q;
+    // The roadmap rounds alone are several batches of both levels' two sides.
+    EXPECT_GT(reversing.batches, 4);
+    EXPECT_GE(reversing.max_batch, 4u);
+  }
+}
+
 // A large-map query keeps the executor warm from before its first batch until it returns,
 // one scope per query; a small map opens none (it never uses the executor).
 class WarmRecordingExecutor final : public TaskExecutor {
