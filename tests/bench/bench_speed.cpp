@@ -14,9 +14,10 @@
 /// per family); "threads" counts the threads that run a query: 1 = the calling thread alone
 /// (InlineExecutor), t > 1 = the caller plus a WorkerPool of t - 1 (as `hppm plan --local
 /// --threads t` does). Each query is planned up to HPPM_SPEED_ROUNDS times (while its calls
-/// took < 200 ms in total); its time is the median of its calls; wall time and the process'
-/// CPU time (all threads) per call. Paths must be bit-identical across rounds and across
-/// thread counts.
+/// took < 200 ms in total), each round once with every thread count in turn (interleaved, so
+/// the thread counts see the same machine; every other round in reverse order); its time is the
+/// median of its calls; wall time and the process' CPU time (all threads) per call. Paths must be
+/// bit-identical across rounds and across thread counts.
 ///
 /// OMPL: one OmplSession per seed (space, checker, motion validator, planner and simplifier
 /// set up before any timing); per query HPPM_SPEED_OMPL_RUNS runs (each with its own random
@@ -438,20 +439,29 @@ void validate(const Instance& inst, const Item& item, const common::Polyline& pa
   }
 }
 
-void benchHppm(benchmark::State& state, std::size_t fi, unsigned threads) {
+/// Every thread count's calls interleaved: per query and round, one call with each thread
+/// count in turn, so that whatever else the machine does in the meantime falls on all of them
+/// alike (the rows of 1 and 2 threads ran one after the other before, and a drift between
+/// the two passes showed as a thread-count difference on the serial small maps: paper-200
+/// 0.110 vs 0.135 ms, 2026-12-20). One Row per thread count.
+void benchHppm(benchmark::State& state, std::size_t fi) {
   FamilyData& fam = g_families[fi];
   loadFamily(fam);
-  std::unique_ptr<common::TaskExecutor> executor;
-  if (threads <= 1) {
-    executor = std::make_unique<common::InlineExecutor>();
-  } else {
-    executor = std::make_unique<common::WorkerPool>(threads - 1);
+  const std::vector<unsigned>& counts = g_config.threads;
+  std::vector<std::unique_ptr<common::TaskExecutor>> executors;
+  std::vector<Row> rows(counts.size());
+  for (std::size_t k = 0; k < counts.size(); ++k) {
+    const unsigned threads = counts[k];
+    if (threads <= 1) {
+      executors.push_back(std::make_unique<common::InlineExecutor>());
+    } else {
+      executors.push_back(std::make_unique<common::WorkerPool>(threads - 1));
+    }
+    rows[k].family = fam.name;
+    rows[k].planner = hppmLabel(threads);
+    rows[k].hppm = true;
+    rows[k].threads = threads;
   }
-  Row row;
-  row.family = fam.name;
-  row.planner = hppmLabel(threads);
-  row.hppm = true;
-  row.threads = threads;
   common::PlannerOptions options;
   options.deadline_ms = g_config.deadline_ms;
   const auto deadline = std::chrono::duration_cast<std::chrono::nanoseconds>(
@@ -461,57 +471,69 @@ void benchHppm(benchmark::State& state, std::size_t fi, unsigned threads) {
     const Item& item = fam.items[i++ % fam.items.size()];
     const Instance& inst = fam.instances[item.instance];
     const common::PlanRequest request{item.start, item.goal, options};
-    std::vector<double> walls;
-    std::vector<double> cpus;
-    Outcome o;
-    PlanResult first;
-    double spent = 0.0;
+    std::vector<std::vector<double>> walls(counts.size()), cpus(counts.size());
+    std::vector<Outcome> outs(counts.size());
+    std::vector<PlanResult> first(counts.size());
+    double spent = 0.0;  // the slowest thread count's calls of this query
     for (unsigned round = 0; round < g_config.rounds && (round == 0 || spent < kRepeatBelowMs);
          ++round) {
-      const auto stop = common::StopCondition::after(deadline);
-      const double cpu0 = processCpuSeconds();
-      const auto t0 = Clock::now();
-      PlanResult r = common::plan(*inst.prepared, request, stop, *executor);
-      const double wall = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-      const double cpu = 1000.0 * (processCpuSeconds() - cpu0);
-      walls.push_back(wall);
-      cpus.push_back(cpu);
-      spent += wall;
-      if (round == 0) {
-        first = std::move(r);
-      } else if (r.status != first.status || !(r.path == first.path)) {
-        o.deterministic = false;
+      double slowest = 0.0;
+      // Odd rounds in reverse order: the call right after another one of the same query finds
+      // warmer caches (paper-2000's serial code: the second 8-10 % faster in fixed order).
+      for (std::size_t n = 0; n < counts.size(); ++n) {
+        const std::size_t k = round % 2 == 0 ? n : counts.size() - 1 - n;
+        const auto stop = common::StopCondition::after(deadline);
+        const double cpu0 = processCpuSeconds();
+        const auto t0 = Clock::now();
+        PlanResult r = common::plan(*inst.prepared, request, stop, *executors[k]);
+        const double wall = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+        const double cpu = 1000.0 * (processCpuSeconds() - cpu0);
+        walls[k].push_back(wall);
+        cpus[k].push_back(cpu);
+        slowest = std::max(slowest, wall);
+        if (round == 0) {
+          first[k] = std::move(r);
+        } else if (r.status != first[k].status || !(r.path == first[k].path)) {
+          outs[k].deterministic = false;
+        }
       }
+      spent += slowest;
     }
-    state.SetIterationTime(median(walls) / 1000.0);
-    if (row.out.size() < fam.items.size()) {
-      o.wall_ms = median(walls);
-      o.cpu_ms = median(cpus);
-      o.worst_wall_ms = *std::max_element(walls.begin(), walls.end());
-      o.status = std::string(common::statusName(first.status));
-      o.message = first.message;
-      o.ok = first.status == common::StatusCode::Ok;
-      o.no_path = first.status == common::StatusCode::NoPath;
+    state.SetIterationTime(median(walls.front()) / 1000.0);
+    if (rows.front().out.size() >= fam.items.size()) continue;
+    for (std::size_t k = 0; k < counts.size(); ++k) {
+      Outcome& o = outs[k];
+      const PlanResult& r = first[k];
+      o.wall_ms = median(walls[k]);
+      o.cpu_ms = median(cpus[k]);
+      o.worst_wall_ms = *std::max_element(walls[k].begin(), walls[k].end());
+      o.status = std::string(common::statusName(r.status));
+      o.message = r.message;
+      o.ok = r.status == common::StatusCode::Ok;
+      o.no_path = r.status == common::StatusCode::NoPath;
       o.valid = o.ok;
       if (o.ok) {
-        validate(inst, item, first.path, row.planner, o);
-        o.length = pathLength(first.path);
-        o.producer = std::string(common::strategyName(first.strategy));
-        for (const common::SubmapStats& sm : first.submaps) {
+        validate(inst, item, r.path, rows[k].planner, o);
+        o.length = pathLength(r.path);
+        o.producer = std::string(common::strategyName(r.strategy));
+        for (const common::SubmapStats& sm : r.submaps) {
           if (sm.steps > 0) ++o.legs_traced;
           if (sm.steps == 0 && sm.status == common::StatusCode::Ok) ++o.legs_straight;
         }
-        o.path = std::move(first.path);
+        o.path = r.path;
       }
       if (!o.deterministic) g_failed = true;
-      row.out.push_back(std::move(o));
+      rows[k].out.push_back(std::move(o));
     }
   }
-  std::vector<double> walls;
-  for (const Outcome& o : row.out) walls.push_back(o.wall_ms);
-  state.counters["median_ms"] = median(walls);
-  state.counters["worst_ms"] = percentile(walls, 1.0);
-  g_rows.push_back(std::move(row));
+  for (std::size_t k = 0; k < counts.size(); ++k) {
+    std::vector<double> w;
+    for (const Outcome& o : rows[k].out) w.push_back(o.wall_ms);
+    const std::string tag = "_" + std::to_string(counts[k]) + "thr";
+    state.counters["median_ms" + tag] = median(w);
+    state.counters["worst_ms" + tag] = percentile(w, 1.0);
+    g_rows.push_back(std::move(rows[k]));
+  }
 }
 
 #ifdef HPPM_BENCH_WITH_OMPL
@@ -958,13 +980,10 @@ void registerAll() {
     loadFamily(g_families[fi]);
     const auto n = static_cast<benchmark::IterationCount>(g_families[fi].items.size());
     const std::string base = "speed/" + g_families[fi].name;
-    for (unsigned t : g_config.threads) {
-      benchmark::RegisterBenchmark((base + "/hppm/threads:" + std::to_string(t)).c_str(), benchHppm,
-                                   fi, t)
-          ->Iterations(n)
-          ->UseManualTime()
-          ->Unit(benchmark::kMillisecond);
-    }
+    benchmark::RegisterBenchmark((base + "/hppm").c_str(), benchHppm, fi)
+        ->Iterations(n)
+        ->UseManualTime()
+        ->Unit(benchmark::kMillisecond);
 #ifdef HPPM_BENCH_WITH_OMPL
     if (g_config.run_ompl) {
       benchmark::RegisterBenchmark((base + "/ompl_rrtconnect").c_str(), benchOmpl, fi)
