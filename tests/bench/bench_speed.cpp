@@ -14,8 +14,8 @@
 /// per family); "threads" counts the threads that run a query: 1 = the calling thread alone
 /// (InlineExecutor), t > 1 = the caller plus a WorkerPool of t - 1 (as `hppm plan --local
 /// --threads t` does). Each query is planned up to HPPM_SPEED_ROUNDS times (while its calls
-/// took < 200 ms in total), each round once with every thread count in turn (interleaved, so
-/// the thread counts see the same machine; every other round in reverse order); its time is the
+/// took < 200 ms in total), the thread counts' blocks of calls interleaved query by query (so
+/// the thread counts see the same machine; every other query in reverse order); its time is the
 /// median of its calls; wall time and the process' CPU time (all threads) per call. Paths must be
 /// bit-identical across rounds and across thread counts.
 ///
@@ -403,7 +403,8 @@ struct Outcome {
   double wall_ms = 0.0;  ///< median over calls / runs
   double cpu_ms = 0.0;   ///< median over calls / runs
   double worst_wall_ms = 0.0;
-  double length = 0.0;  ///< median over runs (hppm: the path's length)
+  double first_wall_ms = 0.0;  ///< hppm: the first call of the query's block (workers idle)
+  double length = 0.0;         ///< median over runs (hppm: the path's length)
   bool deterministic = true;
   std::string producer;
   common::Polyline path;       ///< hppm: first call's path (compared across thread counts)
@@ -439,11 +440,14 @@ void validate(const Instance& inst, const Item& item, const common::Polyline& pa
   }
 }
 
-/// Every thread count's calls interleaved: per query and round, one call with each thread
-/// count in turn, so that whatever else the machine does in the meantime falls on all of them
-/// alike (the rows of 1 and 2 threads ran one after the other before, and a drift between
-/// the two passes showed as a thread-count difference on the serial small maps: paper-200
-/// 0.110 vs 0.135 ms, 2026-12-20). One Row per thread count.
+/// The thread counts interleaved per query: each query's calls with one thread count (a block
+/// of up to HPPM_SPEED_ROUNDS calls), then with the next, the order reversed from one query to
+/// the next, so that whatever else the machine does falls on all of them alike (the rows of
+/// 1 and 2 threads ran in two passes before, and a drift between the passes showed as a
+/// thread-count difference on the serial small maps: paper-200 0.110 vs 0.135 ms,
+/// 2026-12-20). Calls of one thread count follow each other within a block, as in a busy
+/// service; the first call of a block finds the pool's workers asleep since the previous
+/// block and is reported on its own (first_wall_ms). One Row per thread count.
 void benchHppm(benchmark::State& state, std::size_t fi) {
   FamilyData& fam = g_families[fi];
   loadFamily(fam);
@@ -468,20 +472,18 @@ void benchHppm(benchmark::State& state, std::size_t fi) {
       std::chrono::duration<double, std::milli>(g_config.deadline_ms));
   std::size_t i = 0;
   for (auto _ : state) {
-    const Item& item = fam.items[i++ % fam.items.size()];
+    const std::size_t item_k = i++;
+    const Item& item = fam.items[item_k % fam.items.size()];
     const Instance& inst = fam.instances[item.instance];
     const common::PlanRequest request{item.start, item.goal, options};
     std::vector<std::vector<double>> walls(counts.size()), cpus(counts.size());
     std::vector<Outcome> outs(counts.size());
     std::vector<PlanResult> first(counts.size());
-    double spent = 0.0;  // the slowest thread count's calls of this query
-    for (unsigned round = 0; round < g_config.rounds && (round == 0 || spent < kRepeatBelowMs);
-         ++round) {
-      double slowest = 0.0;
-      // Odd rounds in reverse order: the call right after another one of the same query finds
-      // warmer caches (paper-2000's serial code: the second 8-10 % faster in fixed order).
-      for (std::size_t n = 0; n < counts.size(); ++n) {
-        const std::size_t k = round % 2 == 0 ? n : counts.size() - 1 - n;
+    for (std::size_t n = 0; n < counts.size(); ++n) {
+      const std::size_t k = item_k % 2 == 0 ? n : counts.size() - 1 - n;
+      double spent = 0.0;
+      for (unsigned round = 0; round < g_config.rounds && (round == 0 || spent < kRepeatBelowMs);
+           ++round) {
         const auto stop = common::StopCondition::after(deadline);
         const double cpu0 = processCpuSeconds();
         const auto t0 = Clock::now();
@@ -490,14 +492,13 @@ void benchHppm(benchmark::State& state, std::size_t fi) {
         const double cpu = 1000.0 * (processCpuSeconds() - cpu0);
         walls[k].push_back(wall);
         cpus[k].push_back(cpu);
-        slowest = std::max(slowest, wall);
+        spent += wall;
         if (round == 0) {
           first[k] = std::move(r);
         } else if (r.status != first[k].status || !(r.path == first[k].path)) {
           outs[k].deterministic = false;
         }
       }
-      spent += slowest;
     }
     state.SetIterationTime(median(walls.front()) / 1000.0);
     if (rows.front().out.size() >= fam.items.size()) continue;
@@ -507,6 +508,7 @@ void benchHppm(benchmark::State& state, std::size_t fi) {
       o.wall_ms = median(walls[k]);
       o.cpu_ms = median(cpus[k]);
       o.worst_wall_ms = *std::max_element(walls[k].begin(), walls[k].end());
+      o.first_wall_ms = walls[k].front();
       o.status = std::string(common::statusName(r.status));
       o.message = r.message;
       o.ok = r.status == common::StatusCode::Ok;
@@ -946,7 +948,25 @@ std::string report(const std::string& load_start) {
         straight += o.legs_straight;
       }
       md << "; submaps: " << traced << " HPPM curves traced, " << straight
-         << " exactly free straight segments (no curve needed)\n";
+         << " exactly free straight segments (no curve needed)";
+      // The first call of each query's block: the pool's workers had been asleep since the
+      // previous block (an idle service's first query), against 1 thread's median.
+      const Row* one = nullptr;
+      for (const Row* r : hppm_rows) {
+        if (r->threads == 1) one = r;
+      }
+      for (const Row* r : hppm_rows) {
+        if (r->threads <= 1 || one == nullptr) continue;
+        std::vector<double> firsts, singles;
+        for (const Outcome& o : r->out) firsts.push_back(o.first_wall_ms);
+        for (const Outcome& o : one->out) singles.push_back(o.wall_ms);
+        if (firsts.empty()) continue;
+        md << "; " << r->threads
+           << " thr, first call of a block (workers asleep before it): wall median "
+           << ms(median(firsts)) << " ms (" << fmt("%.2f", median(singles) / median(firsts))
+           << "x faster than 1 thr)";
+      }
+      md << "\n";
     }
     for (const Row& r : g_rows) {
       if (r.family != fam.name) continue;
