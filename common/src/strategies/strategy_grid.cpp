@@ -591,10 +591,18 @@ struct SearchScratch {
 
 /// Scratch arrays are leased from one process-wide pool: a bidirectional search's sides move
 /// between threads from round to round, so the arrays belong to the search, not to a thread.
-/// Up to kKeptScratches arrays of at most kScratchMaxCells cells (1024^2: 24 MB) stay for the
-/// next searches; finer grids' arrays are freed after use.
+/// Released arrays of at most kScratchMaxCells cells (1024^2: 24 MB) stay for the next
+/// searches while the kept ones hold at most kKeptScratchBytes (two concurrent large-map
+/// queries lease 8: both levels' two sides each, 120 MB at 1024 + 512 cells per side; fresh
+/// arrays cost a page fault per 4 KiB: the first scale-200000 query of a process spent 59
+/// instead of 29 ms in its roadmap); finer
+/// grids' arrays are freed after use.
 constexpr std::size_t kScratchMaxCells = std::size_t{1} << 20;
-constexpr std::size_t kKeptScratches = 4;
+constexpr std::size_t kKeptScratchBytes = std::size_t{128} << 20;
+
+std::size_t scratchBytes(const SearchScratch& s) {
+  return s.cell.capacity() * sizeof(CellState) + s.open.capacity() * sizeof(OpenEntry);
+}
 
 class ScratchPool {
  public:
@@ -619,17 +627,22 @@ class ScratchPool {
     if (pick == kept_.size()) return std::make_unique<SearchScratch>();
     std::unique_ptr<SearchScratch> s = std::move(kept_[pick]);
     kept_.erase(kept_.begin() + static_cast<std::ptrdiff_t>(pick));
+    bytes_ -= scratchBytes(*s);
     return s;
   }
   void release(std::unique_ptr<SearchScratch> s) {
     if (s->cell.size() > kScratchMaxCells) return;
+    const std::size_t bytes = scratchBytes(*s);
     std::lock_guard lock(mutex_);
-    if (kept_.size() < kKeptScratches) kept_.push_back(std::move(s));
+    if (bytes_ + bytes > kKeptScratchBytes) return;
+    bytes_ += bytes;
+    kept_.push_back(std::move(s));
   }
 
  private:
   std::mutex mutex_;
   std::vector<std::unique_ptr<SearchScratch>> kept_;
+  std::size_t bytes_ = 0;  // scratchBytes of the kept ones
 };
 
 /// One direction of a lattice A*: f = g + weight * |centre - aim|, moves in kMoves order,
