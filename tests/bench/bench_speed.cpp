@@ -949,22 +949,23 @@ std::string report(const std::string& load_start) {
       }
       md << "; submaps: " << traced << " HPPM curves traced, " << straight
          << " exactly free straight segments (no curve needed)";
-      // The first call of each query's block: the pool's workers had been asleep since the
-      // previous block (an idle service's first query), against 1 thread's median.
+      // The first call of each query's block: after the previous block (the other thread
+      // count's), so its caches are as cold as the other count's first call, and a pool's
+      // workers have been asleep since (an idle service's first query). First calls against
+      // first calls, so that only the thread count differs.
       const Row* one = nullptr;
       for (const Row* r : hppm_rows) {
         if (r->threads == 1) one = r;
       }
       for (const Row* r : hppm_rows) {
-        if (r->threads <= 1 || one == nullptr) continue;
+        if (r->threads <= 1 || one == nullptr || r->out.empty() || one->out.empty()) continue;
         std::vector<double> firsts, singles;
         for (const Outcome& o : r->out) firsts.push_back(o.first_wall_ms);
-        for (const Outcome& o : one->out) singles.push_back(o.wall_ms);
-        if (firsts.empty()) continue;
-        md << "; " << r->threads
-           << " thr, first call of a block (workers asleep before it): wall median "
-           << ms(median(firsts)) << " ms (" << fmt("%.2f", median(singles) / median(firsts))
-           << "x faster than 1 thr)";
+        for (const Outcome& o : one->out) singles.push_back(o.first_wall_ms);
+        md << "; first call of each block (" << r->threads
+           << " thr: workers asleep before it), wall median 1 thr " << ms(median(singles))
+           << " ms, " << r->threads << " thr " << ms(median(firsts)) << " ms ("
+           << fmt("%.2f", median(singles) / median(firsts)) << "x)";
       }
       md << "\n";
     }
