@@ -526,11 +526,10 @@ class ReversingExecutor final : public TaskExecutor {
 TEST(RobustStrategy, LargeMapPathDoesNotDependOnTaskOrderOrThread) {
   const Family& f = family("scale-20000-s1");
   for (std::size_t q = 0; q < 3; ++q) {
-    const PlanRequest req = requestFor(f, q);
     ReversingExecutor reversing;
     InlineExecutor inline_exec;
-    const PlanResult a = plan(*f.map, req, StopCondition{}, reversing);
-    const PlanResult b = plan(*f.map, req, StopCondition{}, inline_exec);
+    const PlanResult a = planWith(f, q, Strategy::Robust, reversing);
+    const PlanResult b = planWith(f, q, Strategy::Robust, inline_exec);
     ASSERT_EQ(a.status, StatusCode::Ok) << "query " << q << ": " << a.message;
     EXPECT_EQ(a.path, b.path) << "query " << q;
     // The roadmap rounds alone are several batches of both levels' two sides.
