@@ -956,8 +956,9 @@ void LatticeRounds::settle(const StopCondition& stop) {
   ++m.round;
   const bool exhausted = m.side[0].front.empty() || m.side[1].front.empty();
   // Any lattice path shorter than mu would still have a cell open on each side with (for
-  // weight 1) f below mu; with none left on one side, mu is the answer (weight w: within w of
-  // the lattice optimum, as the one-sided search).
+  // weight 1) f below mu. The rule stops once w times a side's least open f reaches mu: that
+  // f is within w of the lattice optimum, so mu is within w^2 of it (header); an exhausted
+  // side has nothing open.
   if (m.best_cell >= 0 && (exhausted || !(m.weight * m.side[0].front.topF() < m.best) ||
                            !(m.weight * m.side[1].front.topF() < m.best))) {
     std::vector<std::size_t> cells = chainTo(m.side[0].front, m.best_cell);
