@@ -51,13 +51,14 @@ struct PieceRun {
 /// `settle(const Piece&, const PieceRun&)` returns its Settlement<Piece>. Every task's steps
 /// and SubmapStats (ids from 0 in task order) are added to `res`.
 /// @return the assembled path: `start`, then every piece's curve without its first point;
-/// nullopt when a settlement failed.
+/// nullopt when a settlement failed. `joints`, when given, receives the index in the path of
+/// every piece's first and last point (increasing; 0 and the last index included).
 template <typename Piece, typename TasksOf, typename Settle>
 std::optional<Polyline> traceInRounds(std::vector<Piece> pieces, Vec2 start, TasksOf&& tasks_of,
                                       Settle&& settle, const PreparedMapData& map,
                                       const CircleIndex& index, const PlannerOptions& options,
                                       const StopCondition& stop, TaskExecutor& executor,
-                                      PlanResult& res) {
+                                      PlanResult& res, std::vector<std::size_t>* joints = nullptr) {
   struct Slot {
     Piece piece;
     bool done = false;
@@ -113,8 +114,10 @@ std::optional<Polyline> traceInRounds(std::vector<Piece> pieces, Vec2 start, Tas
     slots.swap(next);
   }
   Polyline path{start};
+  if (joints != nullptr) joints->assign(1, 0);
   for (const Slot& slot : slots) {
     path.insert(path.end(), slot.curve.begin() + 1, slot.curve.end());
+    if (joints != nullptr) joints->push_back(path.size() - 1);
   }
   return path;
 }

@@ -28,8 +28,9 @@
 //    independent validator last).
 // Tasks (resolutions, legs) go to the executor only on maps of kParallelMinCircles or more;
 // smaller maps run serially (same tasks, same order, same path). On those large maps each leg
-// task also shortens its own curve, so most of step 4's work runs in parallel too, and the
-// roadmap levels are handed out finest first (the caller takes the longest search).
+// task also shortens its own curve, so most of step 4's work runs in parallel too and step 4
+// relaxes only from the joints between the legs (shortenJoints), and the roadmap levels are
+// handed out finest first (the caller takes the longest search).
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -332,10 +333,12 @@ class RoadmapSearch {
 // (leg_rounds.hpp). The roadmap's vertices are lattice nodes (cell centres, off the
 // obstacles) and its edges are exactly free, so a failed leg can always be subdivided at an
 // intermediate roadmap vertex and, as a last resort, replaced by its roadmap sub-polyline.
-// Returns the assembled path from rm.front() to rm.back().
+// Returns the assembled path from rm.front() to rm.back(). When every piece of it was
+// shortened already (large maps, below), `joints` receives where the pieces meet (for
+// shortenJoints); otherwise it is left empty.
 Polyline traceLegsAlong(const PreparedMapData& map, const CircleIndex& index, const Polyline& rm,
                         const PlanRequest& request, const StopCondition& stop,
-                        TaskExecutor& executor, PlanResult& res) {
+                        TaskExecutor& executor, PlanResult& res, std::vector<std::size_t>& joints) {
   const ConfigSpace& space = map.space;
   const double L = std::max(space.bounds.width(), space.bounds.height());
   struct Piece {
@@ -365,8 +368,8 @@ Polyline traceLegsAlong(const PreparedMapData& map, const CircleIndex& index, co
       request.options.max_steps != 0 ? request.options.max_steps : tuning::kRobustLegMaxSteps;
   // On maps large enough to run in parallel each leg shortens its own curve in its task, so
   // most of the shortening runs on every thread; the final pass over the assembly (step 4)
-  // then only joins the pieces. Decided by the map, not the executor: the same path for any
-  // thread count.
+  // then only relaxes the joints and what they move (shortenJoints). Decided by the map, not
+  // the executor: the same path for any thread count.
   const bool shorten_legs = space.circles.size() >= tuning::kParallelMinCircles;
   auto tasks_of = [&](const Piece& pc, std::vector<LegTask>& tasks) {
     LegTask t;
@@ -395,12 +398,17 @@ Polyline traceLegsAlong(const PreparedMapData& map, const CircleIndex& index, co
          "leg " + std::to_string(run.first_task_id) + ": HPPM " +
              std::string(statusName(o.track.status)) + " (" + why +
              "); the exactly verified roadmap segment is used instead"});
-    return Settlement<Piece>::done(Polyline(rm.begin() + static_cast<std::ptrdiff_t>(pc.i),
-                                            rm.begin() + static_cast<std::ptrdiff_t>(pc.j) + 1));
+    Polyline segment(rm.begin() + static_cast<std::ptrdiff_t>(pc.i),
+                     rm.begin() + static_cast<std::ptrdiff_t>(pc.j) + 1);
+    // Shortened like the legs, so that every piece of the assembly is (shortenJoints).
+    if (shorten_legs) segment = shortenPath(segment, index, stop);
+    return Settlement<Piece>::done(std::move(segment));
   };
   // Never nullopt: every piece settles (its HPPM curve or its roadmap segment).
-  return *traceInRounds(std::move(pieces), rm.front(), tasks_of, settle, map, index,
-                        request.options, stop, executor, res);
+  Polyline path = *traceInRounds(std::move(pieces), rm.front(), tasks_of, settle, map, index,
+                                 request.options, stop, executor, res, &joints);
+  if (!shorten_legs) joints.clear();
+  return path;
 }
 
 }  // namespace
@@ -440,13 +448,16 @@ PlanResult planRobust(const PreparedMapData& map, const PlanRequest& request,
   if (!roadmap) return res;
 
   // 3. HPPM legs between auxiliary points taken from the roadmap.
-  const Polyline assembled = traceLegsAlong(map, index, *roadmap->path, request, stop, tasks, res);
+  std::vector<std::size_t> joints;
+  const Polyline assembled =
+      traceLegsAlong(map, index, *roadmap->path, request, stop, tasks, res, joints);
 
   // 4. The path is the HPPM assembly, shortened (shortcut + vertex relaxation, every change
   //    checked exactly). The corridor never replaces it for being shorter: it is used only
   //    where legs failed (above, reported in failed_tracks) or, below, when neither the
   //    shortened nor the raw assembly passes the exact check, which failed_tracks records.
-  Polyline final_path = shortenPath(assembled, index, stop);
+  Polyline final_path = joints.empty() ? shortenPath(assembled, index, stop)
+                                       : shortenJoints(assembled, joints, index, stop);
   if (!exactlyFree(index, final_path)) {
     res.failed_tracks.push_back({final_path, StatusCode::InvalidPath,
                                  "shortened HPPM assembly failed the exact segment check; the "

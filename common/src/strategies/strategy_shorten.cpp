@@ -5,8 +5,13 @@
 
 namespace hppm::common::detail {
 
-Polyline shortcutPath(const Polyline& path, const CircleIndex& index) {
-  if (path.size() <= 2) return path;
+Polyline shortcutPath(const Polyline& path, const CircleIndex& index,
+                      std::vector<std::size_t>* kept) {
+  if (kept != nullptr) kept->assign(1, 0);
+  if (path.size() <= 2) {
+    if (kept != nullptr) kept->resize(path.size(), 1);
+    return path;
+  }
   const std::size_t n = path.size();
   Polyline out;
   out.reserve(n);
@@ -38,6 +43,7 @@ Polyline shortcutPath(const Polyline& path, const CircleIndex& index) {
       }
     }
     out.push_back(path[seen]);
+    if (kept != nullptr) kept->push_back(seen);
     i = seen;
   }
   return out;
@@ -60,13 +66,17 @@ bool relaxVertex(Polyline& p, std::size_t k, const CircleIndex& index) {
     const Vec2 q = v + t * move;
     return index.segmentFree(a, q) && index.segmentFree(q, b);
   };
+  // 8 halvings: the vertex stops within 1/256 of its move from the farthest free position
+  // (12 cost 4-6 % more instructions per query for lengths equal to 3-4 digits; issue 9).
+  constexpr int kHalvings = 8;
+  // A vertex already resting on its obstacles cannot move even 1/256 of the way; on the large
+  // maps that is half of all calls, and the bisection would spend 8 probes to find it out.
+  if (!ok(std::ldexp(1.0, -kHalvings))) return false;
   double lo = 0.0, hi = 1.0;
   if (ok(1.0)) {
     lo = 1.0;
   } else {
-    // 8 halvings: the vertex stops within 1/256 of its move from the farthest free position
-    // (12 cost 4-6 % more instructions per query for lengths equal to 3-4 digits; issue 9).
-    for (int it = 0; it < 8; ++it) {
+    for (int it = 0; it < kHalvings; ++it) {
       const double mid = 0.5 * (lo + hi);
       if (ok(mid))
         lo = mid;
@@ -79,13 +89,10 @@ bool relaxVertex(Polyline& p, std::size_t k, const CircleIndex& index) {
   return true;
 }
 
-}  // namespace
-
-Polyline shortenPath(const Polyline& path, const CircleIndex& index, const StopCondition& stop,
-                     int max_passes, double rel_tol) {
-  Polyline p = shortcutPath(path, index);
-  if (p.size() <= 2) return p;
-  std::vector<char> active(p.size(), 1);
+/// The relaxation passes of shortenPath on the shortcut path `p`, starting from the vertices
+/// `active` marks (a vertex that moves or loses a neighbour activates its neighbours).
+Polyline relaxPasses(Polyline p, std::vector<char> active, const CircleIndex& index,
+                     const StopCondition& stop, int max_passes, double rel_tol) {
   double length = polylineLength(p);
   for (int pass = 0; pass < max_passes; ++pass) {
     if (stop.check() != StatusCode::Ok) break;
@@ -129,6 +136,34 @@ Polyline shortenPath(const Polyline& path, const CircleIndex& index, const StopC
     if (!any || small_gain) break;
   }
   return shortcutPath(p, index);
+}
+
+}  // namespace
+
+Polyline shortenPath(const Polyline& path, const CircleIndex& index, const StopCondition& stop,
+                     int max_passes, double rel_tol) {
+  Polyline p = shortcutPath(path, index);
+  if (p.size() <= 2) return p;
+  std::vector<char> active(p.size(), 1);
+  return relaxPasses(std::move(p), std::move(active), index, stop, max_passes, rel_tol);
+}
+
+Polyline shortenJoints(const Polyline& path, std::span<const std::size_t> joints,
+                       const CircleIndex& index, const StopCondition& stop) {
+  std::vector<std::size_t> kept;
+  Polyline p = shortcutPath(path, index, &kept);
+  if (p.size() <= 2) return p;
+  // Active: the kept joints, and both ends of every shortcut (their neighbour changed).
+  std::vector<char> active(p.size(), 0);
+  std::size_t j = 0;
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    while (j < joints.size() && joints[j] < kept[k]) ++j;
+    if (j < joints.size() && joints[j] == kept[k]) active[k] = 1;
+    if (k > 0 && kept[k] - kept[k - 1] > 1) active[k - 1] = active[k] = 1;
+  }
+  active.front() = active.back() = 0;
+  return relaxPasses(std::move(p), std::move(active), index, stop, kShortenMaxPasses,
+                     kShortenRelTol);
 }
 
 }  // namespace hppm::common::detail

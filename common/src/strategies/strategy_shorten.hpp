@@ -5,20 +5,37 @@
 /// be an exactly free polyline; the output is one too, with the same end points, never longer,
 /// and deterministic (no randomness, fixed visiting order).
 
+#include <cstddef>
+#include <span>
+#include <vector>
+
 #include "hppm/common/geometry.hpp"
 #include "hppm/common/stop_condition.hpp"
 #include "numerics/spatial_grid.hpp"
 
 namespace hppm::common::detail {
 
+inline constexpr int kShortenMaxPasses = 60;
+inline constexpr double kShortenRelTol = 1e-5;
+
 /// Greedy shortcut: from each kept vertex jump to a farthest later vertex it sees (found by
 /// galloping + bisection, so not always the farthest where visibility is not monotone).
-Polyline shortcutPath(const Polyline& path, const CircleIndex& index);
+/// `kept`, when given, receives the index in `path` of every vertex of the result.
+Polyline shortcutPath(const Polyline& path, const CircleIndex& index,
+                      std::vector<std::size_t>* kept = nullptr);
 
 /// Shortcut, then repeated relaxation passes (each interior vertex slides toward the chord of
 /// its neighbours as far as stays free, dropped when the chord itself is free) until a pass
 /// gains less than `rel_tol` of the length or `max_passes` ran or `stop` fires.
 Polyline shortenPath(const Polyline& path, const CircleIndex& index, const StopCondition& stop,
-                     int max_passes = 60, double rel_tol = 1e-5);
+                     int max_passes = kShortenMaxPasses, double rel_tol = kShortenRelTol);
+
+/// shortenPath for a path joined from pieces that were each shortened already with their ends
+/// fixed: `joints` (increasing indices into `path`) are where the pieces meet. The relaxation
+/// starts only at the joints and at the ends of the first shortcut and spreads from there as
+/// vertices move, instead of visiting every vertex again (a relaxed vertex costs up to 18
+/// exact checks to find it cannot move). Same guarantees as shortenPath.
+Polyline shortenJoints(const Polyline& path, std::span<const std::size_t> joints,
+                       const CircleIndex& index, const StopCondition& stop);
 
 }  // namespace hppm::common::detail

@@ -860,8 +860,18 @@ TEST(Shortening, ShortcutGallopsToTheFarthestVisibleVertex) {
     const double t = std::numbers::pi * (1.0 - k / 2000.0);
     arc.push_back({0.5 + 0.2 * std::cos(t), 0.5 + 0.2 * std::sin(t)});
   }
-  const Polyline cut = detail::shortcutPath(arc, index);
+  std::vector<std::size_t> kept;
+  const Polyline cut = detail::shortcutPath(arc, index, &kept);
   ASSERT_GE(cut.size(), 3u);  // the chord through the obstacle is blocked
+  ASSERT_EQ(kept.size(), cut.size());
+  EXPECT_EQ(kept.front(), 0u);
+  EXPECT_EQ(kept.back(), arc.size() - 1);
+  for (std::size_t k = 0; k < cut.size(); ++k) {
+    EXPECT_EQ(cut[k], arc[kept[k]]);
+    if (k > 0) {
+      EXPECT_LT(kept[k - 1], kept[k]);
+    }
+  }
   EXPECT_EQ(cut.front(), arc.front());
   EXPECT_EQ(cut.back(), arc.back());
   EXPECT_TRUE(validatePath(space, cut, arc.front(), arc.back()).isOk());
@@ -870,6 +880,39 @@ TEST(Shortening, ShortcutGallopsToTheFarthestVisibleVertex) {
   // Chords of 0.2 x 2 sin(theta / 2) stay outside the r = 0.1 disk while theta < 120 degrees:
   // the greedy cut needs at most a handful of vertices, not hundreds.
   EXPECT_LE(cut.size(), 5u);
+}
+
+// A path joined from pieces each shortened with its ends fixed (the robust legs on large
+// maps): relaxing from the joints only gives a valid path, shorter than the joined one (the
+// joints moved) and as short as shortening the whole path again.
+TEST(Shortening, JointsOnlyShortensAsWellAsTheWholePath) {
+  const Family& f = family("paper-200-s1");
+  const ConfigSpace& space = f.map->space();
+  const CircleIndex index(space, 1e-9);
+  detail::FreeSpaceGrid grid(space, 128, 1e-9);
+  StatusCode sc;
+  const Vec2 a{0.0, 0.0}, b{1.0, 1.0};
+  const auto rm = detail::roadmapPath(grid, index, a, b, {}, sc);
+  ASSERT_TRUE(rm.has_value());
+  ASSERT_GE(rm->size(), 30u);
+  Polyline joined{rm->front()};
+  std::vector<std::size_t> joints{0};
+  for (std::size_t i = 0; i + 1 < rm->size();) {
+    const std::size_t j = std::min(i + 6, rm->size() - 1);
+    const Polyline piece =
+        detail::shortenPath(Polyline(rm->begin() + static_cast<std::ptrdiff_t>(i),
+                                     rm->begin() + static_cast<std::ptrdiff_t>(j) + 1),
+                            index, {});
+    joined.insert(joined.end(), piece.begin() + 1, piece.end());
+    joints.push_back(joined.size() - 1);
+    i = j;
+  }
+  ASSERT_GE(joints.size(), 5u);
+  const Polyline s = detail::shortenJoints(joined, joints, index, {});
+  EXPECT_TRUE(validatePath(space, s, a, b).isOk());
+  EXPECT_LT(polylineLength(s), 0.997 * polylineLength(joined));  // 1.4542 vs 1.4619
+  EXPECT_LE(polylineLength(s), 1.001 * polylineLength(detail::shortenPath(joined, index, {})));
+  EXPECT_LE(polylineLength(s), 1.05 * f.optimum[0]);
 }
 
 // A robust leg whose straight segment is exactly free is that segment (steps 0, no curve),
