@@ -17,7 +17,9 @@
 /// took < 200 ms in total), the thread counts' blocks of calls interleaved query by query (so
 /// the thread counts see the same machine; every other query in reverse order); its time is the
 /// median of its calls; wall time and the process' CPU time (all threads) per call. Paths must be
-/// bit-identical across rounds and across thread counts.
+/// bit-identical across rounds and across thread counts. The hypervisor's steal time during
+/// each thread count's calls is reported with them (on a virtual machine other guests may take
+/// its CPUs; two threads need both at once, so a run with steal understates their speed-up).
 ///
 /// OMPL: one OmplSession per seed (space, checker, motion validator, planner and simplifier
 /// set up before any timing); per query HPPM_SPEED_OMPL_RUNS runs (each with its own random
@@ -417,7 +419,9 @@ struct Row {
   std::string planner;
   bool hppm = false;
   unsigned threads = 0;
-  std::vector<Outcome> out;  ///< per item of the family
+  std::vector<Outcome> out;    ///< per item of the family
+  double block_wall_s = 0.0;   ///< hppm: wall time of the row's blocks of calls
+  double block_steal_s = 0.0;  ///< hppm: steal time (stealSeconds) during them
 };
 
 std::vector<Row> g_rows;
@@ -481,6 +485,8 @@ void benchHppm(benchmark::State& state, std::size_t fi) {
     std::vector<PlanResult> first(counts.size());
     for (std::size_t n = 0; n < counts.size(); ++n) {
       const std::size_t k = item_k % 2 == 0 ? n : counts.size() - 1 - n;
+      const double steal0 = stealSeconds();
+      const auto block0 = Clock::now();
       double spent = 0.0;
       for (unsigned round = 0; round < g_config.rounds && (round == 0 || spent < kRepeatBelowMs);
            ++round) {
@@ -499,6 +505,8 @@ void benchHppm(benchmark::State& state, std::size_t fi) {
           outs[k].deterministic = false;
         }
       }
+      rows[k].block_wall_s += std::chrono::duration<double>(Clock::now() - block0).count();
+      rows[k].block_steal_s += stealSeconds() - steal0;
     }
     state.SetIterationTime(median(walls.front()) / 1000.0);
     if (rows.front().out.size() >= fam.items.size()) continue;
@@ -966,6 +974,18 @@ std::string report(const std::string& load_start) {
            << " thr: workers asleep before it), wall median 1 thr " << ms(median(singles))
            << " ms, " << r->threads << " thr " << ms(median(firsts)) << " ms ("
            << fmt("%.2f", median(singles) / median(firsts)) << "x)";
+      }
+      // Steal: what the hypervisor took from this machine's CPUs while the row's calls ran, a
+      // share of all its CPUs' time then (2 threads need both CPUs at once, so steal slows
+      // them more than 1 thread; a run with much steal understates the speed-up).
+      md << "; hypervisor steal during the calls:";
+      const unsigned cpus = std::max(1u, std::thread::hardware_concurrency());
+      const char* sep = " ";
+      for (const Row* r : hppm_rows) {
+        const double share =
+            r->block_wall_s > 0.0 ? r->block_steal_s / (cpus * r->block_wall_s) : 0.0;
+        md << sep << r->threads << " thr " << fmt("%.1f", 100.0 * share) << " %";
+        sep = ", ";
       }
       md << "\n";
     }
