@@ -70,7 +70,7 @@ asan() {
 }
 
 # The concurrency tests: ctest name patterns (gtest Suite.Name).
-tsan_tests='WorkerPool|JobScheduler|BoundedQueue|Dedupe|Client\.|ClientSystem|CliFaults|Hardening\.Hostile|ServerLoad|ServerLifecycle|LatticeRounds|RobustStrategy\.(LargeMapPath|PoolOfAnySize)'
+tsan_tests='WorkerPool|JobScheduler|BoundedQueue|Dedupe|Client\.|ClientSystem|CliFaults|Hardening\.Hostile|ServerLoad|ServerLifecycle|LatticeRounds|Shortening\.Joints|RobustStrategy\.(LargeMapPath|PoolOfAnySize)'
 tsan() {
   local b=$root/build-tsan
   CC=clang-14 CXX=clang++-14 cmake -S . -B "$b" "${san_flags[@]}" -DHPPM_SANITIZE=thread \

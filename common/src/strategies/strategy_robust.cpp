@@ -28,9 +28,9 @@
 //    independent validator last).
 // Tasks (resolutions, legs) go to the executor only on maps of kParallelMinCircles or more;
 // smaller maps run serially (same tasks, same order, same path). On those large maps each leg
-// task also shortens its own curve, so most of step 4's work runs in parallel too and step 4
-// relaxes only from the joints between the legs (shortenJoints), and the roadmap levels are
-// handed out finest first (the caller takes the longest search).
+// task also shortens its own curve, and step 4 relaxes only around the joints between the legs,
+// in windows that run in parallel too (shortenJoints); the roadmap levels are handed out
+// finest first (the caller takes the longest search).
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -368,8 +368,8 @@ Polyline traceLegsAlong(const PreparedMapData& map, const CircleIndex& index, co
       request.options.max_steps != 0 ? request.options.max_steps : tuning::kRobustLegMaxSteps;
   // On maps large enough to run in parallel each leg shortens its own curve in its task, so
   // most of the shortening runs on every thread; the final pass over the assembly (step 4)
-  // then only relaxes the joints and what they move (shortenJoints). Decided by the map, not
-  // the executor: the same path for any thread count.
+  // then only relaxes around the joints, in parallel windows (shortenJoints). Decided by the
+  // map, not the executor: the same path for any thread count.
   const bool shorten_legs = space.circles.size() >= tuning::kParallelMinCircles;
   auto tasks_of = [&](const Piece& pc, std::vector<LegTask>& tasks) {
     LegTask t;
@@ -457,7 +457,7 @@ PlanResult planRobust(const PreparedMapData& map, const PlanRequest& request,
   //    where legs failed (above, reported in failed_tracks) or, below, when neither the
   //    shortened nor the raw assembly passes the exact check, which failed_tracks records.
   Polyline final_path = joints.empty() ? shortenPath(assembled, index, stop)
-                                       : shortenJoints(assembled, joints, index, stop);
+                                       : shortenJoints(assembled, joints, index, stop, tasks);
   if (!exactlyFree(index, final_path)) {
     res.failed_tracks.push_back({final_path, StatusCode::InvalidPath,
                                  "shortened HPPM assembly failed the exact segment check; the "

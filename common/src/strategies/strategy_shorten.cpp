@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 
 namespace hppm::common::detail {
 
@@ -148,8 +149,12 @@ Polyline shortenPath(const Polyline& path, const CircleIndex& index, const StopC
   return relaxPasses(std::move(p), std::move(active), index, stop, max_passes, rel_tol);
 }
 
-Polyline shortenJoints(const Polyline& path, std::span<const std::size_t> joints,
-                       const CircleIndex& index, const StopCondition& stop) {
+namespace {
+
+/// shortenJoints on one thread.
+Polyline relaxFromJoints(const Polyline& path, std::span<const std::size_t> joints,
+                         const CircleIndex& index, const StopCondition& stop,
+                         int max_passes = kShortenMaxPasses) {
   std::vector<std::size_t> kept;
   Polyline p = shortcutPath(path, index, &kept);
   if (p.size() <= 2) return p;
@@ -162,8 +167,54 @@ Polyline shortenJoints(const Polyline& path, std::span<const std::size_t> joints
     if (k > 0 && kept[k] - kept[k - 1] > 1) active[k - 1] = active[k] = 1;
   }
   active.front() = active.back() = 0;
-  return relaxPasses(std::move(p), std::move(active), index, stop, kShortenMaxPasses,
-                     kShortenRelTol);
+  return relaxPasses(std::move(p), std::move(active), index, stop, max_passes, kShortenRelTol);
+}
+
+}  // namespace
+
+Polyline shortenJoints(const Polyline& path, std::span<const std::size_t> joints,
+                       const CircleIndex& index, const StopCondition& stop,
+                       TaskExecutor& executor) {
+  // Windows from the middle of one piece to the middle of the next (the first from the start,
+  // the last to the end), each around one joint; their ends stay fixed, so they are
+  // independent and run as one batch. Then the pass over the whole path from the window ends.
+  if (joints.size() < 3) return relaxFromJoints(path, joints, index, stop);
+  std::vector<std::size_t> cuts{0};
+  for (std::size_t j = 1; j + 2 < joints.size(); ++j) {
+    cuts.push_back(joints[j] + (joints[j + 1] - joints[j]) / 2);
+  }
+  cuts.push_back(path.size() - 1);
+  const std::size_t windows = cuts.size() - 1;
+  std::vector<Polyline> out(windows);
+  std::vector<std::function<void()>> tasks;
+  tasks.reserve(windows);
+  for (std::size_t w = 0; w < windows; ++w) {
+    tasks.emplace_back([&, w]() noexcept {
+      const std::size_t lo = cuts[w], hi = cuts[w + 1];
+      Polyline window(path.begin() + static_cast<std::ptrdiff_t>(lo),
+                      path.begin() + static_cast<std::ptrdiff_t>(hi) + 1);
+      std::vector<std::size_t> local;
+      for (const std::size_t j : joints) {
+        if (j > lo && j < hi) local.push_back(j - lo);
+      }
+      try {
+        out[w] = relaxFromJoints(window, local, index, stop);
+      } catch (...) {
+        out[w] = std::move(window);  // exactly free as it was: left unshortened
+      }
+    });
+  }
+  executor.runAll(tasks);
+  Polyline joined{path.front()};
+  std::vector<std::size_t> seams{0};
+  for (const Polyline& w : out) {
+    joined.insert(joined.end(), w.begin() + 1, w.end());
+    seams.push_back(joined.size() - 1);
+  }
+  // One pass: the seams are interior vertices of relaxed pieces whose neighbours the windows
+  // moved a little. Relaxing to convergence instead (scale-20000, 25 queries, callgrind): 40 %
+  // more of this serial work, for len/opt p95 1.0174 -> 1.0172.
+  return relaxFromJoints(joined, seams, index, stop, 1);
 }
 
 }  // namespace hppm::common::detail

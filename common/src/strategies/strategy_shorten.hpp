@@ -11,6 +11,7 @@
 
 #include "hppm/common/geometry.hpp"
 #include "hppm/common/stop_condition.hpp"
+#include "hppm/common/task_executor.hpp"
 #include "numerics/spatial_grid.hpp"
 
 namespace hppm::common::detail {
@@ -31,11 +32,14 @@ Polyline shortenPath(const Polyline& path, const CircleIndex& index, const StopC
                      int max_passes = kShortenMaxPasses, double rel_tol = kShortenRelTol);
 
 /// shortenPath for a path joined from pieces that were each shortened already with their ends
-/// fixed: `joints` (increasing indices into `path`) are where the pieces meet. The relaxation
-/// starts only at the joints and at the ends of the first shortcut and spreads from there as
-/// vertices move, instead of visiting every vertex again (a relaxed vertex costs up to 18
-/// exact checks to find it cannot move). Same guarantees as shortenPath.
+/// fixed: `joints` (increasing indices into `path`, its ends included) are where the pieces
+/// meet. The relaxation starts only at the joints and at the ends of the first shortcut and
+/// spreads from there as vertices move, instead of visiting every vertex again (a relaxed
+/// vertex costs up to 18 exact checks to find it cannot move). The joints are relaxed in
+/// windows from the middle of one piece to the middle of the next, all windows as one batch on
+/// `executor`, then the whole path from the window ends. Same guarantees as shortenPath, and
+/// the same result for any executor.
 Polyline shortenJoints(const Polyline& path, std::span<const std::size_t> joints,
-                       const CircleIndex& index, const StopCondition& stop);
+                       const CircleIndex& index, const StopCondition& stop, TaskExecutor& executor);
 
 }  // namespace hppm::common::detail

@@ -883,8 +883,9 @@ TEST(Shortening, ShortcutGallopsToTheFarthestVisibleVertex) {
 }
 
 // A path joined from pieces each shortened with its ends fixed (the robust legs on large
-// maps): relaxing from the joints only gives a valid path, shorter than the joined one (the
-// joints moved) and as short as shortening the whole path again.
+// maps): relaxing from the joints only, in windows around them run as one batch, gives a
+// valid path, shorter than the joined one (the joints moved), as short as shortening the
+// whole path again, and the same path whichever thread runs which window in which order.
 TEST(Shortening, JointsOnlyShortensAsWellAsTheWholePath) {
   const Family& f = family("paper-200-s1");
   const ConfigSpace& space = f.map->space();
@@ -908,7 +909,11 @@ TEST(Shortening, JointsOnlyShortensAsWellAsTheWholePath) {
     i = j;
   }
   ASSERT_GE(joints.size(), 5u);
-  const Polyline s = detail::shortenJoints(joined, joints, index, {});
+  InlineExecutor serial;
+  ReversingExecutor reversing;
+  const Polyline s = detail::shortenJoints(joined, joints, index, {}, serial);
+  EXPECT_EQ(detail::shortenJoints(joined, joints, index, {}, reversing), s);
+  EXPECT_EQ(reversing.max_batch, joints.size() - 2);  // one window per interior joint
   EXPECT_TRUE(validatePath(space, s, a, b).isOk());
   EXPECT_LT(polylineLength(s), 0.997 * polylineLength(joined));  // 1.4542 vs 1.4619
   EXPECT_LE(polylineLength(s), 1.001 * polylineLength(detail::shortenPath(joined, index, {})));
