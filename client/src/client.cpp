@@ -277,19 +277,30 @@ struct Client::Impl {
     for (auto& [h, p] : who) p = status_reader.writerParticipant(h);
     std::lock_guard lock(mutex);
     std::size_t w = 0;
+    // A writer gone (deleted, liveliness expired): DDS marks the instance not alive on its
+    // newest unread sample, which is a data sample when the server's last status had not been
+    // taken yet (it publishes every 100 ms), else a sample without data. Either is the loss;
+    // reading it only off the data-less kind missed it, and the pending requests waited for
+    // their deadline instead (a Client test, 1 run in many under load).
+    auto lost = [&](const std::string& sid) {
+      auto it = servers.find(sid);
+      if (it == servers.end() || !it->second.alive) return;
+      it->second.alive = false;
+      events.push_back(
+          loseLocked(sid, ServerEvent::Kind::Lost, "liveliness expired or stopped", done));
+    };
     for (auto& s : samples) {
       const std::string sid = s.msg.server_id;
-      auto it = servers.find(sid);
       if (!s.valid_data) {
-        if (!s.instance_alive && it != servers.end() && it->second.alive) {
-          it->second.alive = false;
-          events.push_back(
-              loseLocked(sid, ServerEvent::Kind::Lost, "liveliness expired or stopped", done));
-        }
+        if (!s.instance_alive) lost(sid);
         continue;
       }
       const auto participant_key = who[w++].second;
-      if (!s.status) continue;  // malformed status: ignore
+      if (!s.status) {  // malformed status: ignore its content
+        if (!s.instance_alive) lost(sid);
+        continue;
+      }
+      auto it = servers.find(sid);
       ++status_samples;
       if (it == servers.end()) {
         it = servers.emplace(sid, Server{}).first;
@@ -309,6 +320,7 @@ struct Client::Impl {
       ++it->second.samples;
       if (participant_key) it->second.participant = participant_key;
       if (it->second.status.shutting_down) usable.erase(sid);
+      if (!s.instance_alive) lost(sid);
     }
     alive = !usable.empty();
     changed.notify_all();

@@ -52,9 +52,13 @@ class FakeServer {
     running_ = false;
     stop_.trigger();
     thread_.join();
+    if (status_at_exit_) publishStatus();  // its entities go microseconds after
   }
 
   std::size_t served() const { return served_; }
+  /// One more status sample right before the entities are deleted: the client then finds the
+  /// instance no longer alive on a data sample it has not taken yet.
+  void publishStatusAtExit() { status_at_exit_ = true; }
 
  private:
   void publishStatus() {
@@ -125,6 +129,7 @@ class FakeServer {
   dds::GuardCondition stop_;
   dds::WaitSet waitset_;
   std::atomic<bool> running_{true};
+  bool status_at_exit_ = false;
   std::atomic<std::size_t> served_{0};
   std::uint32_t version_ = 0;
   std::uint32_t maps_ = 0;
@@ -240,6 +245,25 @@ TEST(Client, ServerLossFailsPendingAndNewServerIsUsed) {
   FakeServer echo(54);
   EXPECT_EQ(waiting.get().path.front().x, 2.0);
   EXPECT_EQ(client.serverGeneration(), 2u);
+}
+
+// The server's last status arrives and its writer goes before the client takes the sample:
+// DDS reports the loss on that data sample (not on a sample without data), and it must be
+// seen all the same: the pending request fails at once instead of at its deadline.
+TEST(Client, ServerLossRightAfterAStatusSampleIsSeen) {
+  Client client = makeClient(221);
+  std::future<PlanResult> lost;
+  {
+    FakeServer dropping(221, FakeServer::Mode::Drop);
+    dropping.publishStatusAtExit();
+    ASSERT_TRUE(client.connect(10s).isOk());
+    lost = client.planAsync(query(1), 20s);
+    while (dropping.served() == 0) std::this_thread::sleep_for(1ms);
+  }
+  const PlanResult r = lost.get();
+  EXPECT_EQ(r.status, StatusCode::ShuttingDown) << r.message;
+  EXPECT_NE(r.message.find("server lost"), std::string::npos) << r.message;
+  EXPECT_FALSE(client.connected());
 }
 
 TEST(Client, UploadAckAndRegistry) {
