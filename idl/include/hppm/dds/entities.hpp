@@ -87,7 +87,9 @@ struct Received {
   /// False for an instance-state notification (ReaderOptions::instance_states): only the
   /// key fields of msg are meaningful.
   bool valid_data = true;
-  /// Whether the sample's instance has a live writer (DDS instance state ALIVE).
+  /// Whether the sample's instance has a live writer (DDS instance state ALIVE) when it was
+  /// taken. A data sample not taken before its writer went carries the change too, so a
+  /// reader watching for lost writers checks this on every sample, not only on notifications.
   bool instance_alive = true;
 };
 
