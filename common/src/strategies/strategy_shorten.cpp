@@ -186,25 +186,31 @@ Polyline shortenJoints(const Polyline& path, std::span<const std::size_t> joints
   cuts.push_back(path.size() - 1);
   const std::size_t windows = cuts.size() - 1;
   std::vector<Polyline> out(windows);
+  std::vector<char> failed(windows, 0);
   std::vector<std::function<void()>> tasks;
   tasks.reserve(windows);
   for (std::size_t w = 0; w < windows; ++w) {
     tasks.emplace_back([&, w]() noexcept {
-      const std::size_t lo = cuts[w], hi = cuts[w + 1];
-      Polyline window(path.begin() + static_cast<std::ptrdiff_t>(lo),
-                      path.begin() + static_cast<std::ptrdiff_t>(hi) + 1);
-      std::vector<std::size_t> local;
-      for (const std::size_t j : joints) {
-        if (j > lo && j < hi) local.push_back(j - lo);
-      }
       try {
+        const std::size_t lo = cuts[w], hi = cuts[w + 1];
+        const Polyline window(path.begin() + static_cast<std::ptrdiff_t>(lo),
+                              path.begin() + static_cast<std::ptrdiff_t>(hi) + 1);
+        std::vector<std::size_t> local;
+        for (const std::size_t j : joints) {
+          if (j > lo && j < hi) local.push_back(j - lo);
+        }
         out[w] = relaxFromJoints(window, local, index, stop);
-      } catch (...) {
-        out[w] = std::move(window);  // exactly free as it was: left unshortened
+      } catch (...) {  // std::bad_alloc: tasks must not throw
+        failed[w] = 1;
       }
     });
   }
   executor.runAll(tasks);
+  // A window that could not allocate: the whole path on this thread instead (what throws here
+  // reaches plan(), which reports Internal).
+  if (std::find(failed.begin(), failed.end(), 1) != failed.end()) {
+    return relaxFromJoints(path, joints, index, stop);
+  }
   Polyline joined{path.front()};
   std::vector<std::size_t> seams{0};
   for (const Polyline& w : out) {
