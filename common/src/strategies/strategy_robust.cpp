@@ -405,10 +405,8 @@ Polyline traceLegsAlong(const PreparedMapData& map, const CircleIndex& index, co
     return Settlement<Piece>::done(std::move(segment));
   };
   // Never nullopt: every piece settles (its HPPM curve or its roadmap segment).
-  Polyline path = *traceInRounds(std::move(pieces), rm.front(), tasks_of, settle, map, index,
-                                 request.options, stop, executor, res, &joints);
-  if (!shorten_legs) joints.clear();
-  return path;
+  return *traceInRounds(std::move(pieces), rm.front(), tasks_of, settle, map, index,
+                        request.options, stop, executor, res, shorten_legs ? &joints : nullptr);
 }
 
 }  // namespace

@@ -34,8 +34,8 @@ Polyline shortenPath(const Polyline& path, const CircleIndex& index, const StopC
 /// shortenPath for a path joined from pieces that were each shortened already with their ends
 /// fixed: `joints` (increasing indices into `path`, its ends included) are where the pieces
 /// meet. The relaxation starts only at the joints and at the ends of the first shortcut and
-/// spreads from there as vertices move, instead of visiting every vertex again (a relaxed
-/// vertex costs exact checks to find it cannot move). The joints are relaxed in
+/// spreads from there as vertices move, instead of visiting every vertex again (each visit
+/// costs exact checks, even for a vertex that cannot move). The joints are relaxed in
 /// windows from the middle of one piece to the middle of the next, all windows as one batch on
 /// `executor`, then the whole path from the window ends. Same guarantees as shortenPath, and
 /// the same result for any executor.
